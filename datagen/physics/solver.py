@@ -32,96 +32,33 @@ import numpy as np
 from datagen.physics.dynamics import (
     E_DRIVE, E_FRICTION, SampleGrid, Scenario, frozen_system, mesh_direction,
 )
+from datagen.physics.etd_weights import SCALARS, StepWeights, fit_step_weights, interpolated_weights
 from datagen.physics.mesh_table import TWO_PI
 
+KERNEL_FLAGS = {"cache": True, "fastmath": {"contract"}}
+"""numba flags of the integration kernel: fused multiply-adds allowed (a shorter dependency
+chain per step); no other fast-math licence, so the results are deterministic on a given CPU."""
 MAX_STEP_S = 5e-5
 """Longest internal step; the accuracy test holds at this step (one step per 20 kHz sample)."""
 N_STATES = 10
-_TAYLOR_BELOW = 0.25
-_TAYLOR_TERMS = 13
-
-
-@numba.njit(cache=True, inline="always")
-def _expm1_half(z):
-    """(e^{z/2} - 1, e^z - 1) of complex z without cancellation near 0, from one expm1, sin
-    and cos (of a quarter of the imaginary part)."""
-    x, y = 0.5 * z.real, 0.5 * z.imag
-    s4, c4 = math.sin(0.5 * y), math.cos(0.5 * y)
-    em1_x = math.expm1(x)
-    sin_y, cos_y_m1 = 2.0 * s4 * c4, -2.0 * s4 * s4
-    half = complex(em1_x * (1.0 + cos_y_m1) + cos_y_m1, (em1_x + 1.0) * sin_y)
-    return half, half * (half + 2.0)
-
-
-_PHI_TAYLOR = np.array([[1.0 / math.factorial(n + k) for n in range(_TAYLOR_TERMS)] for k in (1, 2, 3)])
-
-
-@numba.njit(cache=True, inline="always")
-def _phi123(z, em1):
-    """phi_1, phi_2, phi_3 of complex z given em1 = e^z - 1: Taylor series (Horner) for
-    |z| < 0.25, else the recurrence phi_{k+1} = (phi_k - 1/k!) / z."""
-    if abs(z) < _TAYLOR_BELOW:
-        c = _PHI_TAYLOR
-        p1 = c[0, _TAYLOR_TERMS - 1] + 0j
-        p2 = c[1, _TAYLOR_TERMS - 1] + 0j
-        p3 = c[2, _TAYLOR_TERMS - 1] + 0j
-        for n in range(_TAYLOR_TERMS - 2, -1, -1):
-            p1 = p1 * z + c[0, n]
-            p2 = p2 * z + c[1, n]
-            p3 = p3 * z + c[2, n]
-        return p1, p2, p3
-    p1 = em1 / z
-    p2 = (p1 - 1.0) / z
-    p3 = (p2 - 0.5) / z
-    return p1, p2, p3
-
-
-@numba.njit(cache=True)
-def _step_weights(lam, beta, n, nc, rows, h, modal, stage_rows, stage_scalars):
-    """ETDRK4 weights of a type's modes for step ``h``.
-
-    ``rows`` (2, 10) holds the delta and delta' rows of the modal state. Writes
-    ``modal`` (10, 10): e^{lh}, f1 beta (3), 2 f2 beta (3), f3 beta (3) for the final update;
-    ``stage_rows`` (4, 10): the delta and delta' rows times e^{lh/2} and times e^{lh}; and
-    ``stage_scalars`` (12,): Re sum_j row_j Q beta_ji and Re sum_j row_j e^{lh/2} Q beta_ji for
-    both rows, so that the stage values of delta and delta' follow from scalars alone.
-    """
-    stage_scalars[:] = 0.0
-    for j in range(n):
-        z = lam[j] * h
-        em1_half, em1 = _expm1_half(z)
-        half, _, _ = _phi123(0.5 * z, em1_half)
-        p1, p2, p3 = _phi123(z, em1)
-        e2 = em1_half + 1.0
-        q = 0.5 * h * half
-        modal[j, 0] = em1 + 1.0
-        scale = (h * (p1 - 3.0 * p2 + 4.0 * p3), 2.0 * h * (p2 - 2.0 * p3), h * (4.0 * p3 - p2))
-        for m in range(3):
-            for i in range(3):
-                modal[j, 1 + 3 * m + i] = scale[m] * beta[j, i]
-        if j < nc:
-            for r in range(2):
-                stage_rows[r, j] = rows[r, j] * e2
-                stage_rows[2 + r, j] = rows[r, j] * e2 * e2
-                for i in range(3):
-                    qb = q * beta[j, i]
-                    stage_scalars[6 * r + i] += (rows[r, j] * qb).real
-                    stage_scalars[6 * r + 3 + i] += (rows[r, j] * e2 * qb).real
 
 
 @dataclass(frozen=True)
 class ModalData:
-    """Reference systems of the distinct segment types, diagonalised (arrays padded to 10 modes)."""
+    """Reference systems of the distinct segment types, diagonalised (arrays padded to 10 modes),
+    and their step weights. Complex matrices are stored as real and imaginary parts."""
 
     segment_type: np.ndarray  # (S,) type of each table segment
     n_modes: np.ndarray  # (T,) modes kept per type
     n_coupled: np.ndarray  # (T,) of which the first n_coupled move the mesh (delta); the rest
     # are bearing modes normal to the line of action, driven by friction but not feeding back
     lam: np.ndarray  # (T, 10) eigenvalues kept (one of each conjugate pair)
-    project: np.ndarray  # (T, 10, 10) w = project @ z
-    rebuild: np.ndarray  # (T, 10, 10) z = Re(rebuild @ w)
+    project: np.ndarray  # (2, T, 10, 10) w = project @ z
+    rebuild: np.ndarray  # (2, T, 10, 10) z = Re(rebuild @ w)
+    rows: np.ndarray  # (2, T, 6, 10) rows of rebuild giving delta, delta', y1', y2', x1', x2'
     beta: np.ndarray  # (T, 10, 3) modal images of the three forcing directions
     ref: np.ndarray  # (T, 3) k_ref, psi_ref, chi_ref
+    weights: StepWeights  # step weights of every type
 
 
 def _kept_modes(eigenvalues: np.ndarray, vectors: np.ndarray) -> tuple[np.ndarray, np.ndarray, int]:
@@ -135,16 +72,44 @@ def _kept_modes(eigenvalues: np.ndarray, vectors: np.ndarray) -> tuple[np.ndarra
     return keep, np.where(real[keep], 1.0, 2.0), int(loa.sum())
 
 
-def modal_data(scenario: Scenario) -> ModalData:
-    """Diagonalise the reference system of each distinct segment (mean k_m, psi, chi).
+_LOA_STATES = np.array([0, 1, 2, 5, 6, 7])  # y1, y2, d and their rates
+_OLOA_STATES = np.array([3, 4, 8, 9])  # x1, x2 and their rates
 
-    Cached on (table, params, pair): the samples of one specimen share it.
+
+def _decouple(project: np.ndarray, rebuild: np.ndarray, beta: np.ndarray, n_coupled: int) -> None:
+    """Zero, in place, what the block-triangular structure makes zero up to rounding.
+
+    The x bearings are driven by the mesh force but do not act on the line of action, so the
+    system matrix is block lower-triangular in (line of action, x): the bearing modes have no
+    line-of-action components, the line-of-action modes' left eigenvectors no x components,
+    and the friction forcing normal to the line of action does not reach the line-of-action
+    modes. The kernel skips those products.
     """
-    return _modal_data(scenario.table, scenario.params, scenario.pair, scenario.mesh_damping)
+    bearing = np.ix_(_LOA_STATES, np.arange(n_coupled, rebuild.shape[1]))
+    parts = ((rebuild, bearing), (project, np.ix_(np.arange(n_coupled), _OLOA_STATES)),
+             (beta, (slice(0, n_coupled), 2)))
+    for matrix, index in parts:
+        if matrix[index].size and np.abs(matrix[index]).max() > 1e-9 * np.abs(matrix).max():
+            raise AssertionError("the x bearings act on the line of action")
+        matrix[index] = 0.0
+
+
+def _parts(matrix: np.ndarray) -> np.ndarray:
+    """Real and imaginary parts of a complex array, stacked on a new first axis."""
+    return np.ascontiguousarray(np.stack([matrix.real, matrix.imag]))
+
+
+def modal_data(scenario: Scenario, h_nom: float) -> ModalData:
+    """Diagonalise the reference system of each distinct segment (mean k_m, psi, chi) and fit
+    the step weights for steps up to ``h_nom``.
+
+    Cached on (table, params, pair, h_nom): the samples of one specimen share it.
+    """
+    return _modal_data(scenario.table, scenario.params, scenario.pair, scenario.mesh_damping, h_nom)
 
 
 @lru_cache(maxsize=16)
-def _modal_data(table, params, pair, mesh_damping: float) -> ModalData:
+def _modal_data(table, params, pair, mesh_damping: float, h_nom: float) -> ModalData:
     seg_mean = table.values.mean(axis=1)  # (S, 3): k_m, psi, chi
     keys = np.round(np.column_stack([seg_mean[:, 0] / seg_mean[:, 0].mean(), seg_mean[:, 1:]]), 9)
     _, first, segment_type = np.unique(keys, axis=0, return_index=True, return_inverse=True)
@@ -171,9 +136,15 @@ def _modal_data(table, params, pair, mesh_damping: float) -> ModalData:
         project[t, :n] = inverse[keep]
         rebuild[t, :, :n] = vectors[:, keep] * weight
         beta[t, :n] = inverse[keep] @ forcing
+        _decouple(project[t], rebuild[t], beta[t], n_coupled[t])
+    rows = np.stack([rebuild[:, 0] - rebuild[:, 1] + rebuild[:, 2],
+                     rebuild[:, 5] - rebuild[:, 6] + rebuild[:, 7],
+                     rebuild[:, 5], rebuild[:, 6], rebuild[:, 8], rebuild[:, 9]], axis=1)
+    weights = fit_step_weights(lam, beta, n_modes, n_coupled, rows.real.copy(), rows.imag.copy(), h_nom)
     return ModalData(segment_type=segment_type.astype(np.int64).ravel(), n_modes=n_modes,
-                     n_coupled=n_coupled, lam=lam,
-                     project=project, rebuild=rebuild, beta=beta, ref=seg_mean[first])
+                     n_coupled=n_coupled, lam=lam, project=_parts(project),
+                     rebuild=_parts(rebuild), rows=_parts(rows), beta=beta,
+                     ref=seg_mean[first], weights=weights)
 
 
 @dataclass(frozen=True)
@@ -186,35 +157,85 @@ class StepPlan:
     speed_hz: np.ndarray  # (n + 1,)
     force: np.ndarray  # (n + 1,) drive force
     out_index: np.ndarray  # (n,) output grid index each step ends on, or -1
+    h_nom: float  # nominal (longest) step
 
     def at_outputs(self, values: np.ndarray) -> np.ndarray:
         """``values`` at the boundaries that are output grid points (the first included)."""
         return values[np.concatenate([[0], np.flatnonzero(self.out_index >= 0) + 1])]
 
 
-def breakpoint_times(scenario: Scenario, end_s: float) -> np.ndarray:
-    """Times in (0, end_s) at which the nominal pinion angle crosses a table breakpoint."""
+def breakpoint_times(scenario: Scenario, end_s: float, *, step_s: float | None = None,
+                     grid_kinematics: np.ndarray | None = None) -> np.ndarray:
+    """Times in (0, end_s) at which the nominal pinion angle crosses a table breakpoint.
+
+    Given the angle and speed ``grid_kinematics`` (>= 2, n) on the grid ``k step_s``, the Newton
+    iteration of :meth:`~datagen.physics.speed.SpeedProfile.time_at_angle` starts from the
+    inverse of their cubic Hermite interpolant, which leaves it one step to confirm.
+    """
     profile, bounds = scenario.profile, scenario.table.bounds[:-1]
     angle_end = float(profile.angle_rad(np.array([end_s]))[0])
     revs = np.arange(int(angle_end // TWO_PI) + 1)
     angles = (bounds[None, :] + TWO_PI * revs[:, None]).ravel()
     angles = angles[(angles > 0) & (angles < angle_end)]
-    return profile.time_at_angle(angles) if len(angles) else np.empty(0)
+    if not len(angles):
+        return np.empty(0)
+    guess = None
+    if grid_kinematics is not None:
+        guess = _hermite_inverse(grid_kinematics[0], grid_kinematics[1], step_s, angles)
+    return profile.time_at_angle(angles, guess_s=guess)
 
 
 @numba.njit(cache=True)
-def _merge(h, n_fine, substeps, crossings):
-    """Step boundaries: the fine grid i h (i < n_fine) with the crossing times inserted.
+def _hermite_inverse(grid_angle, grid_speed_hz, h, angles):
+    """Times at which the cubic Hermite interpolant of the grid angle (from angle and speed at
+    both ends of each interval) reaches ``angles`` (increasing, inside the grid), by Newton's
+    method from the linear interpolant (whose error in u is O(h theta'' / theta'), so two steps
+    reach rounding). The interpolant's error is h^4 max|d^4 theta/dt^4| / 384 (below 1e-13 rad
+    for the profiles here at 50-us steps)."""
+    out = np.empty(angles.shape[0])
+    k = 0
+    for a in range(angles.shape[0]):
+        target = angles[a]
+        while k < grid_angle.shape[0] - 2 and grid_angle[k + 1] <= target:
+            k += 1
+        y0, y1 = grid_angle[k], grid_angle[k + 1]
+        m0, m1 = TWO_PI * h * grid_speed_hz[k], TWO_PI * h * grid_speed_hz[k + 1]
+        u = min(max((target - y0) / (y1 - y0), 0.0), 1.0)
+        for _ in range(2):
+            u2, u3 = u * u, u * u * u
+            value = ((2 * u3 - 3 * u2 + 1) * y0 + (u3 - 2 * u2 + u) * m0
+                     + (-2 * u3 + 3 * u2) * y1 + (u3 - u2) * m1)
+            slope = ((6 * u2 - 6 * u) * y0 + (3 * u2 - 4 * u + 1) * m0
+                     + (6 * u - 6 * u2) * y1 + (3 * u2 - 2 * u) * m1)
+            u = min(max(u - (value - target) / slope, 0.0), 1.0)
+        out[a] = (k + u) * h
+    return out
 
-    Returns the boundary times, their source (fine-grid index i >= 0, or -1 - c for crossing c)
-    and, per step, the output index it ends on (-1 if none). Crossings within 1e-12 s of a grid
-    point or of each other are dropped: the step then ends on the breakpoint to rounding.
+
+def nominal_step(grid: SampleGrid) -> tuple[float, int]:
+    """The internal step (the sampling interval cut into equal parts of at most MAX_STEP_S)
+    and the number of parts."""
+    substeps = max(1, math.ceil(grid.dt / MAX_STEP_S - 1e-9))
+    return grid.dt / substeps, substeps
+
+
+@numba.njit(cache=True)
+def _merge(h, substeps, grid_kinematics, crossings, crossing_kinematics):
+    """Step boundaries: the fine grid i h with the crossing times inserted, and the kinematics
+    (angle, speed, acceleration) at each from the grid's or the crossings' values.
+
+    Returns the boundary times, the kinematics (3, n + 1) and, per step, the output index it
+    ends on (-1 if none). Crossings within 1e-12 s of a grid point or of each other are
+    dropped: the step then ends on the breakpoint to rounding.
     """
-    times = np.empty(n_fine + crossings.shape[0])
-    source = np.empty(n_fine + crossings.shape[0], np.int64)
-    out_index = np.full(n_fine + crossings.shape[0] - 1, -1, np.int64)
+    n_fine = grid_kinematics.shape[1]
+    size = n_fine + crossings.shape[0]
+    times = np.empty(size)
+    kinematics = np.empty((3, size))
+    out_index = np.full(size - 1, -1, np.int64)
     times[0] = 0.0
-    source[0] = 0
+    for r in range(3):
+        kinematics[r, 0] = grid_kinematics[r, 0]
     c = 0
     k = 0
     for i in range(1, n_fine):
@@ -223,18 +244,20 @@ def _merge(h, n_fine, substeps, crossings):
             if crossings[c] > times[k] + 1e-12:
                 k += 1
                 times[k] = crossings[c]
-                source[k] = -1 - c
+                for r in range(3):
+                    kinematics[r, k] = crossing_kinematics[r, c]
             c += 1
         k += 1
         times[k] = t_grid
-        source[k] = i
+        for r in range(3):
+            kinematics[r, k] = grid_kinematics[r, i]
         if i % substeps == 0:
             out_index[k - 1] = i // substeps
-    return times[: k + 1].copy(), source[: k + 1].copy(), out_index[:k].copy()
+    return times[: k + 1], kinematics[:, : k + 1], out_index[:k]
 
 
-@numba.njit(cache=True, inline="always")
-def _stages(i, times, angle, speed_hz, force, bounds, values, walk, st):
+@numba.njit(inline="always", **KERNEL_FLAGS)
+def _stages(i, times, angle, speed_hz, force, bounds, inv_width, values, walk, st):
     """Mesh coefficients and drive force of step ``i`` at its start, middle and end into ``st``
     (3, 4): k_m, psi, chi, F_drive; returns the step's table segment.
 
@@ -242,7 +265,9 @@ def _stages(i, times, angle, speed_hz, force, bounds, values, walk, st):
     below 1e-12 rad at 50-us steps), the midpoint force the mean of both ends (the drive force
     varies at the speed profile's rate, slowly). The angle increases, so the segment is found by
     walking forward from ``walk`` = (segment, turn); all three stages use the step's segment,
-    so a step that ends on a breakpoint takes the one-sided values there.
+    so a step that ends on a breakpoint takes the one-sided values there. When the segment is
+    the previous step's, the start values are that step's end values (same angle, same
+    segment), so only the middle and end are looked up.
     """
     h = times[i + 1] - times[i]
     mid = 0.5 * (angle[i] + angle[i + 1]) + h * TWO_PI * (speed_hz[i] - speed_hz[i + 1]) / 8.0
@@ -254,16 +279,21 @@ def _stages(i, times, angle, speed_hz, force, bounds, values, walk, st):
         s = 0
     while phi_mid >= bounds[s + 1]:
         s += 1
+    same = s == walk[0] and turn == walk[1] and i > 0
     walk[0], walk[1] = s, turn
-    lo, hi = bounds[s], bounds[s + 1]
-    nodes = values.shape[1]
-    for j in range(3):
+    lo = bounds[s]
+    scale = inv_width[s]
+    last = values.shape[1] - 1
+    if same:
+        for c in range(3):
+            st[0, c] = st[2, c]
+    for j in range(0 if not same else 1, 3):
         phi = (angle[i] if j == 0 else mid if j == 1 else angle[i + 1]) - turn * TWO_PI
-        u = min(max((phi - lo) / (hi - lo), 0.0), 1.0) * (nodes - 1)
-        m = min(int(u), nodes - 2)
+        u = min(max((phi - lo) * scale, 0.0), last)
+        m = min(int(u), last - 1)
         frac = u - m
         for c in range(3):
-            st[j, c] = (1.0 - frac) * values[s, m, c] + frac * values[s, m + 1, c]
+            st[j, c] = values[s, m, c] + frac * (values[s, m + 1, c] - values[s, m, c])
     st[0, 3] = force[i]
     st[1, 3] = 0.5 * (force[i] + force[i + 1])
     st[2, 3] = force[i + 1]
@@ -271,33 +301,33 @@ def _stages(i, times, angle, speed_hz, force, bounds, values, walk, st):
 
 
 @numba.njit(cache=True)
+def _inverse_widths(bounds, values):
+    """(nodes - 1) / width of each table segment: node index per radian."""
+    return (values.shape[1] - 1) / (bounds[1:] - bounds[:-1])
+
+
+@numba.njit(cache=True)
 def _first_stage(times, angle, speed_hz, force, bounds, values):
     walk = np.array([0, math.floor(angle[0] / TWO_PI)], np.int64)
     st = np.empty((3, 4))
-    _stages(0, times, angle, speed_hz, force, bounds, values, walk, st)
+    _stages(0, times, angle, speed_hz, force, bounds, _inverse_widths(bounds, values), values, walk, st)
     return st[0].copy()
 
 
 def plan_steps(scenario: Scenario, grid: SampleGrid) -> StepPlan:
     """Merge the internal step grid with the breakpoint crossings; the motion at every boundary."""
-    substeps = max(1, math.ceil(grid.dt / MAX_STEP_S - 1e-9))
-    h = grid.dt / substeps
+    h, substeps = nominal_step(grid)
     n_fine = (len(grid.times()) - 1) * substeps + 1
     profile = scenario.profile
     end = (n_fine - 1) * h
+    grid_kinematics = np.stack(profile.grid_kinematics(h, n_fine))
     kinks = [t for t in profile.kinks_s if 0 < t < end]
-    crossings = np.sort(np.concatenate([breakpoint_times(scenario, end), kinks]))
-    times, source, out_index = _merge(h, n_fine, substeps, crossings)
-    on_grid = source >= 0
-    angle, speed, accel = np.empty((3, len(times)))
-    for full, part in zip((angle, speed, accel), profile.grid_kinematics(h, n_fine)):
-        full[on_grid] = part[source[on_grid]]
-    if not on_grid.all():
-        exact = profile.kinematics(crossings[-1 - source[~on_grid]])
-        for full, part in zip((angle, speed, accel), exact):
-            full[~on_grid] = part
-    return StepPlan(times=times, angle=angle, speed_hz=speed,
-                    force=scenario.drive_force_from(speed, accel), out_index=out_index)
+    crossings = np.sort(np.concatenate([
+        breakpoint_times(scenario, end, step_s=h, grid_kinematics=grid_kinematics), kinks]))
+    times, (angle, speed, accel), out_index = _merge(
+        h, substeps, grid_kinematics, crossings, np.stack(profile.kinematics(crossings)))
+    return StepPlan(times=times, angle=angle, speed_hz=speed, out_index=out_index, h_nom=h,
+                    force=scenario.drive_force_from(speed, accel))
 
 
 def initial_state(scenario: Scenario, stage: np.ndarray) -> np.ndarray:
@@ -309,15 +339,16 @@ def initial_state(scenario: Scenario, stage: np.ndarray) -> np.ndarray:
     return np.concatenate([q, np.zeros(5)])
 
 
-@numba.njit(cache=True, inline="always")
-def _dot(row, w, n):
+@numba.njit(inline="always", **KERNEL_FLAGS)
+def _dot(re, im, wr, wi, n):
+    """Re sum_j (re_j + i im_j)(wr_j + i wi_j) over the first ``n`` modes."""
     acc = 0.0
     for j in range(n):
-        acc += row[j].real * w[j].real - row[j].imag * w[j].imag
+        acc += re[j] * wr[j] - im[j] * wi[j]
     return acc
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(inline="always", **KERNEL_FLAGS)
 def _forcing(delta, vel, st, s, ref, mu, c_m):
     """g1 = (k - k_ref) delta, g2 = F - mu (chi - chi_ref) F_m, g3 = mu (psi - psi_ref) F_m.
 
@@ -329,115 +360,109 @@ def _forcing(delta, vel, st, s, ref, mu, c_m):
             mu * (st[s, 1] - ref[1]) * f_m)
 
 
-@numba.njit(cache=True)
-def _kernel(times, angle, speed_hz, force, out_index, bounds, values, h_nom, segment_type,
-            n_modes, n_coupled, lam, project, rebuild, beta, ref, nom_modal, nom_rows, nom_scalars,
-            mu, c_m, z0, out):
-    """Integrate; write the velocities of y1, y2 (and x1, x2 when ``out`` has 7 columns), delta
-    and k_m at the output points into ``out``.
+@numba.njit(**KERNEL_FLAGS)
+def _kernel(times, angle, speed_hz, force, out_index, bounds, values, segment_type, n_modes,
+            n_coupled, project, rebuild, rows, ref, h_nom, nominal, coef, pieces, count, mu, c_m,
+            z0, with_x, out):
+    """Integrate; write y1', y2', x1', x2' (the x rows only ``with_x``), delta, k_m, angle and
+    speed at the output points into the rows of ``out`` (8, n_grid).
 
-    The stage states a, b, c of ETDRK4 enter only through delta and delta', which are linear in
-    w and the stage forcings; so they are never formed: the stage values of delta and delta'
-    come from dot products of w taken at the start of the step plus scalar corrections (see
-    :func:`_step_weights`), which keeps the serial dependency chain of a step short.
+    The modal state w is held as real and imaginary parts. The stage states a, b, c of ETDRK4
+    enter only through delta and delta', which are linear in w and the stage forcings; so they
+    are never formed: the stage values of delta and delta' come from dot products of w taken at
+    the start of the step plus scalar corrections (see :mod:`datagen.physics.etd_weights`),
+    which keeps the serial dependency chain of a step short. Only the x bearing modes (j >=
+    n_coupled) see the friction forcing g3 normal to the line of action.
     """
-    modal_s = np.zeros((N_STATES, 10), np.complex128)
-    rows_s = np.zeros((4, N_STATES), np.complex128)
-    scalars_s = np.zeros(12)
-    w = np.zeros(N_STATES, np.complex128)
-    rows = np.zeros((6, N_STATES), np.complex128)  # delta, delta', y1', y2', x1', x2'
+    wr = np.zeros(N_STATES)
+    wi = np.zeros(N_STATES)
     z = z0.copy()
+    interpolated = np.empty(nominal.shape[1])
     cur = -1
     walk = np.array([0, math.floor(angle[0] / TWO_PI)], np.int64)
     st = np.empty((3, 4))
+    inv_width = _inverse_widths(bounds, values)
     for i in range(times.shape[0] - 1):
-        ty = segment_type[_stages(i, times, angle, speed_hz, force, bounds, values, walk, st)]
-        n = n_modes[ty]
+        ty = segment_type[_stages(i, times, angle, speed_hz, force, bounds, inv_width, values, walk, st)]
         nc = n_coupled[ty]
+        n = n_modes[ty] if with_x else nc
         if ty != cur:
             if cur >= 0:  # back to physical coordinates, then into the new type's modes
+                n_cur = n_modes[cur] if with_x else n_coupled[cur]
                 for k in range(N_STATES):
-                    acc = 0.0
-                    for j in range(n_modes[cur]):
-                        acc += rebuild[cur, k, j].real * w[j].real - rebuild[cur, k, j].imag * w[j].imag
-                    z[k] = acc
-            for j in range(N_STATES):
-                acc_c = 0j
-                if j < n:
-                    for k in range(N_STATES):
-                        acc_c += project[ty, j, k] * z[k]
-                w[j] = acc_c
-            rb = rebuild[ty]
+                    z[k] = _dot(rebuild[0, cur, k], rebuild[1, cur, k], wr, wi, n_cur)
             for j in range(n):
-                rows[0, j] = rb[0, j] - rb[1, j] + rb[2, j]
-                rows[1, j] = rb[5, j] - rb[6, j] + rb[7, j]
-                rows[2, j] = rb[5, j]
-                rows[3, j] = rb[6, j]
-                rows[4, j] = rb[8, j]
-                rows[5, j] = rb[9, j]
+                acc_r = 0.0
+                acc_i = 0.0
+                for k in range(N_STATES):
+                    acc_r += project[0, ty, j, k] * z[k]
+                    acc_i += project[1, ty, j, k] * z[k]
+                wr[j] = acc_r
+                wi[j] = acc_i
             cur = ty
             if i == 0:
-                _record(w, n, rows, out, 0, st[0, 0])
+                _record(wr, wi, n, nc, rows, ty, with_x, out, 0, st[0, 0], angle[0], speed_hz[0])
         h = times[i + 1] - times[i]
         if abs(h - h_nom) <= 1e-9 * h_nom:
-            wm = nom_modal[ty]
-            wr = nom_rows[ty]
-            ws = nom_scalars[ty]
+            wt = nominal[ty]
         else:
-            _step_weights(lam[ty], beta[ty], n, nc, rows, h, modal_s, rows_s, scalars_s)
-            wm = modal_s
-            wr = rows_s
-            ws = scalars_s
+            interpolated_weights(coef[ty], pieces[ty], h, h_nom, count[ty] if with_x else
+                                 SCALARS + 28 * nc, interpolated)
+            wt = interpolated
         rf = ref[ty]
-        d0 = _dot(rows[0], w, nc)
-        v0 = _dot(rows[1], w, nc)
-        d_half = _dot(wr[0], w, nc)
-        v_half = _dot(wr[1], w, nc)
-        d_full = _dot(wr[2], w, nc)
-        v_full = _dot(wr[3], w, nc)
+        r = SCALARS
+        d0 = _dot(rows[0, ty, 0], rows[1, ty, 0], wr, wi, nc)
+        v0 = _dot(rows[0, ty, 1], rows[1, ty, 1], wr, wi, nc)
+        d_half = v_half = d_full = v_full = 0.0
+        for j in range(nc):
+            d_half += wt[r + 2 * j] * wr[j] - wt[r + 2 * j + 1] * wi[j]
+            v_half += wt[r + 2 * (nc + j)] * wr[j] - wt[r + 2 * (nc + j) + 1] * wi[j]
+            d_full += wt[r + 2 * (2 * nc + j)] * wr[j] - wt[r + 2 * (2 * nc + j) + 1] * wi[j]
+            v_full += wt[r + 2 * (3 * nc + j)] * wr[j] - wt[r + 2 * (3 * nc + j) + 1] * wi[j]
         ga1, ga2, ga3 = _forcing(d0, v0, st, 0, rf, mu, c_m)
-        gb1, gb2, gb3 = _forcing(d_half + ga1 * ws[0] + ga2 * ws[1] + ga3 * ws[2],
-                                 v_half + ga1 * ws[6] + ga2 * ws[7] + ga3 * ws[8], st, 1, rf, mu, c_m)
-        gc1, gc2, gc3 = _forcing(d_half + gb1 * ws[0] + gb2 * ws[1] + gb3 * ws[2],
-                                 v_half + gb1 * ws[6] + gb2 * ws[7] + gb3 * ws[8], st, 1, rf, mu, c_m)
-        h1, h2, h3 = 2.0 * gc1 - ga1, 2.0 * gc2 - ga2, 2.0 * gc3 - ga3
+        gb1, gb2, gb3 = _forcing(d_half + ga1 * wt[0] + ga2 * wt[1],
+                                 v_half + ga1 * wt[6] + ga2 * wt[7], st, 1, rf, mu, c_m)
+        gc1, gc2, gc3 = _forcing(d_half + gb1 * wt[0] + gb2 * wt[1],
+                                 v_half + gb1 * wt[6] + gb2 * wt[7], st, 1, rf, mu, c_m)
+        h1, h2 = 2.0 * gc1 - ga1, 2.0 * gc2 - ga2
         gd1, gd2, gd3 = _forcing(
-            d_full + ga1 * ws[3] + ga2 * ws[4] + ga3 * ws[5] + h1 * ws[0] + h2 * ws[1] + h3 * ws[2],
-            v_full + ga1 * ws[9] + ga2 * ws[10] + ga3 * ws[11] + h1 * ws[6] + h2 * ws[7] + h3 * ws[8],
+            d_full + ga1 * wt[3] + ga2 * wt[4] + h1 * wt[0] + h2 * wt[1],
+            v_full + ga1 * wt[9] + ga2 * wt[10] + h1 * wt[6] + h2 * wt[7],
             st, 2, rf, mu, c_m)
         s1, s2, s3 = gb1 + gc1, gb2 + gc2, gb3 + gc3
+        m = SCALARS + 8 * nc
         for j in range(n):
-            w[j] = (wm[j, 0] * w[j] + wm[j, 1] * ga1 + wm[j, 2] * ga2 + wm[j, 3] * ga3
-                    + wm[j, 4] * s1 + wm[j, 5] * s2 + wm[j, 6] * s3
-                    + wm[j, 7] * gd1 + wm[j, 8] * gd2 + wm[j, 9] * gd3)
+            b = m + 20 * j
+            xr, xi = wr[j], wi[j]
+            ur = (wt[b] * xr - wt[b + 1] * xi + wt[b + 2] * ga1 + wt[b + 4] * ga2
+                  + wt[b + 8] * s1 + wt[b + 10] * s2 + wt[b + 14] * gd1 + wt[b + 16] * gd2)
+            ui = (wt[b] * xi + wt[b + 1] * xr + wt[b + 3] * ga1 + wt[b + 5] * ga2
+                  + wt[b + 9] * s1 + wt[b + 11] * s2 + wt[b + 15] * gd1 + wt[b + 17] * gd2)
+            if j >= nc:
+                ur += wt[b + 6] * ga3 + wt[b + 12] * s3 + wt[b + 18] * gd3
+                ui += wt[b + 7] * ga3 + wt[b + 13] * s3 + wt[b + 19] * gd3
+            wr[j] = ur
+            wi[j] = ui
         if out_index[i] >= 0:
-            _record(w, n, rows, out, out_index[i], st[2, 0])
+            _record(wr, wi, n, nc, rows, ty, with_x, out, out_index[i], st[2, 0], angle[i + 1],
+                    speed_hz[i + 1])
 
 
-@numba.njit(cache=True, inline="always")
-def _record(w, n, rows, out, k, stiffness):
-    """Velocities of y1, y2 (and x1, x2 when the OLOA modes are kept), delta and k_m at output k."""
-    n_rows = out.shape[1] - 2
-    for r in range(n_rows):
-        out[k, r] = _dot(rows[2 + r], w, n)
-    out[k, n_rows] = _dot(rows[0], w, n)
-    out[k, n_rows + 1] = stiffness
+@numba.njit(inline="always", **KERNEL_FLAGS)
+def _record(wr, wi, n, nc, rows, ty, with_x, out, k, stiffness, angle, speed):
+    """y1', y2' (x1', x2' ``with_x``), delta, k_m, angle and speed at output ``k``.
 
-
-def _delta_rows(modal: ModalData, t: int) -> np.ndarray:
-    rb = modal.rebuild[t]
-    return np.stack([rb[0] - rb[1] + rb[2], rb[5] - rb[6] + rb[7]])
-
-
-def nominal_weights(modal: ModalData, h: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Step weights of every segment type for the nominal step (see :func:`_step_weights`)."""
-    n_types = len(modal.n_modes)
-    out = (np.zeros((n_types, N_STATES, 10), complex), np.zeros((n_types, 4, N_STATES), complex),
-           np.zeros((n_types, 12)))
-    for t in range(n_types):
-        _step_weights(modal.lam[t], modal.beta[t], modal.n_modes[t], modal.n_coupled[t],
-                      _delta_rows(modal, t), h, out[0][t], out[1][t], out[2][t])
-    return out
+    y and delta are combinations of the line-of-action modes (the first ``nc``) alone.
+    """
+    out[0, k] = _dot(rows[0, ty, 2], rows[1, ty, 2], wr, wi, nc)
+    out[1, k] = _dot(rows[0, ty, 3], rows[1, ty, 3], wr, wi, nc)
+    if with_x:
+        out[2, k] = _dot(rows[0, ty, 4], rows[1, ty, 4], wr, wi, n)
+        out[3, k] = _dot(rows[0, ty, 5], rows[1, ty, 5], wr, wi, n)
+    out[4, k] = _dot(rows[0, ty, 0], rows[1, ty, 0], wr, wi, nc)
+    out[5, k] = stiffness
+    out[6, k] = angle
+    out[7, k] = speed
 
 
 def solve_fast(scenario: Scenario, grid: SampleGrid, z0: np.ndarray | None = None, *,
@@ -446,24 +471,23 @@ def solve_fast(scenario: Scenario, grid: SampleGrid, z0: np.ndarray | None = Non
 
     ``z0`` replaces the static initial state (q, q') of :func:`initial_state`. Without
     ``normal_to_line_of_action`` the friction-driven bearing modes (which do not feed back) are
-    left out, about a third less work; the x velocities are then NaN.
+    left out, about a third less work; the x velocities are then NaN. The arrays returned are
+    rows of one buffer.
     """
-    modal = modal_data(scenario)
     plan = plan_steps(scenario, grid)
-    h_nom = grid.dt / max(1, math.ceil(grid.dt / MAX_STEP_S - 1e-9))
+    modal = modal_data(scenario, plan.h_nom)
     table = scenario.table
     if z0 is None:
         z0 = initial_state(scenario, _first_stage(plan.times, plan.angle, plan.speed_hz,
                                                   plan.force, table.bounds, table.values))
-    n_velocities = 4 if normal_to_line_of_action else 2
-    out = np.zeros((len(grid.times()), n_velocities + 2))  # velocities, delta, k_m
-    n_modes = modal.n_modes if normal_to_line_of_action else modal.n_coupled
+    out = np.empty((8, len(grid.times())))
+    if not normal_to_line_of_action:
+        out[2:4] = np.nan
+    w = modal.weights
     _kernel(plan.times, plan.angle, plan.speed_hz, plan.force, plan.out_index, table.bounds,
-            table.values, h_nom, modal.segment_type, n_modes, modal.n_coupled, modal.lam,
-            modal.project, modal.rebuild, modal.beta, modal.ref, *nominal_weights(modal, h_nom),
-            scenario.params.friction_coeff, scenario.mesh_damping, z0, out)
-    velocities = np.full((4, len(out)), np.nan)
-    velocities[:n_velocities] = out[:, :n_velocities].T
-    traces = {"angle_rad": plan.at_outputs(plan.angle), "speed_hz": plan.at_outputs(plan.speed_hz),
-              "mesh_stiffness": out[:, -1].copy()}
-    return velocities, out[:, n_velocities].copy(), traces
+            table.values, modal.segment_type, modal.n_modes, modal.n_coupled, modal.project,
+            modal.rebuild, modal.rows, modal.ref, plan.h_nom, w.nominal, w.coef, w.pieces, w.count,
+            scenario.params.friction_coeff, scenario.mesh_damping, np.asarray(z0, float),
+            normal_to_line_of_action, out)
+    traces = {"angle_rad": out[6], "speed_hz": out[7], "mesh_stiffness": out[5]}
+    return out[:4], out[4], traces

@@ -125,13 +125,15 @@ class SpeedProfile(ABC):
         """Times at which the angular acceleration jumps (the solver lands a step on each)."""
         return ()
 
-    def time_at_angle(self, angle_rad: np.ndarray | float) -> np.ndarray:
+    def time_at_angle(self, angle_rad: np.ndarray | float,
+                      guess_s: np.ndarray | None = None) -> np.ndarray:
         """Times t in seconds with theta(t) = ``angle_rad``: the inverse of :meth:`angle_rad`.
 
         Newton's method on theta(t) - angle with derivative 2 pi f(t), safeguarded by bisection
         inside the bracket [angle / (2 pi f_max), angle / (2 pi f_min)] [1]_. It stops when the
         step is below 1e-13 t (the convergence is quadratic, so the error is far smaller) or the
-        angle is matched to rounding, which limits t where f(t) is far below its mean.
+        angle is matched to rounding, which limits t where f(t) is far below its mean. It starts
+        from ``guess_s`` (clipped to the bracket) if given, else from angle / (2 pi f_mean).
 
         Raises
         ------
@@ -141,7 +143,8 @@ class SpeedProfile(ABC):
         target = _checked_array("angle_rad", angle_rad, strict=False)
         low_hz, high_hz = self.speed_bounds_hz
         lower, upper = target / (_TWO_PI * high_hz), target / (_TWO_PI * low_hz)
-        t = np.clip(target / (_TWO_PI * self.mean_speed_hz), lower, upper)
+        start = target / (_TWO_PI * self.mean_speed_hz) if guess_s is None else guess_s
+        t = np.clip(start, lower, upper)
         for _ in range(_NEWTON_MAX_STEPS):
             residual = self._angle_rad(t) - target
             lower = np.where(residual < 0.0, t, lower)
