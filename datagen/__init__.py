@@ -1,2 +1,2 @@
 """Gearbox digital twin and labelled vibration dataset generator."""
-__version__ = "0.1.0"
+__version__ = "0.2.0"

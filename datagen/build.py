@@ -630,6 +630,7 @@ class RegenerateReport:
 
     checked: tuple[int, ...]
     mismatched: tuple[int, ...]
+    stored_version: str | None = None  # generator version the dataset was written by
 
     @property
     def passed(self) -> bool:
@@ -640,7 +641,9 @@ def regenerate(root: str | os.PathLike, *, count: int, seed: int = 0) -> Regener
     """Simulate ``count`` stored samples again and compare them with the stored rows.
 
     The samples are ``numpy.random.default_rng(seed).choice`` of the rows (without
-    replacement); scalars must match exactly (NaN matching NaN) and signals bit for bit.
+    replacement); scalars must match exactly (NaN matching NaN) and signals bit for bit. Bit
+    equality is promised within one generator version; the report carries the version that
+    wrote the dataset so that a caller can say so when it differs from the running one.
     """
     if isinstance(count, bool) or not isinstance(count, int) or count < 1:
         raise ParameterError("count", count, "a positive integer")
@@ -661,7 +664,9 @@ def regenerate(root: str | os.PathLike, *, count: int, seed: int = 0) -> Regener
             checked.append(sample_id)
             if not _same_row(shard, position[sample_id], row, signals):
                 mismatched.append(sample_id)
-    return RegenerateReport(checked=tuple(sorted(checked)), mismatched=tuple(sorted(mismatched)))
+    stored = read_manifest(root).extra.get("generator_version")
+    return RegenerateReport(checked=tuple(sorted(checked)), mismatched=tuple(sorted(mismatched)),
+                            stored_version=None if stored is None else str(stored))
 
 
 def _same_row(shard: Shard, i: int, row: dict, signals: dict[str, np.ndarray]) -> bool:

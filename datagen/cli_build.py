@@ -13,6 +13,8 @@ import os
 import sys
 from pathlib import Path
 
+import datagen
+
 
 def _positive_int(text: str) -> int:
     value = int(text)
@@ -109,6 +111,9 @@ def _verify(args: argparse.Namespace) -> int:
               f"{len(again.mismatched)} differ from the stored rows")
         for sample_id in again.mismatched:
             print(f"  differs  sample_id {sample_id}")
+        if again.stored_version != datagen.__version__:
+            print(f"  note: written by datagen {again.stored_version}, regenerated with "
+                  f"{datagen.__version__}; bit equality holds within one version")
         passed = again.passed
     return 0 if passed else 1
 

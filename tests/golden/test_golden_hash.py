@@ -24,7 +24,7 @@ from datagen.shards import SHARD_COLUMN, content_hash, hash_rows, open_dataset
 
 CONFIG = Path(__file__).resolve().parents[2] / "configs" / "tiny-golden.toml"
 SCALARS = "6407915fce0af363a69428cb9498a007bfa4a35cc0ce39d28c62cd372e725230"
-CONTENT = "5352990812c2344b2909bb6dfe7db6c102bc89aec149b4ce9419f150d70be248"
+CONTENT = "48aa9cc792f850e656c72e7bc5cf6c4761ae0559b29a48aa3cd1c960d7fe5e07"
 
 
 @pytest.fixture(scope="module")

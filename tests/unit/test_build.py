@@ -2,6 +2,7 @@
 
 import json
 import math
+import shutil
 
 import numpy as np
 import pandas as pd
@@ -320,7 +321,21 @@ def test_regenerate_finds_a_sample_whose_stored_signal_was_altered(built, tmp_pa
     out = capsys.readouterr().out
     assert "8 shards ok" in out and f"differs  sample_id {altered}" in out
     assert main(["verify", str(root), "--regenerate", "3"]) == 0
-    assert "regenerate: 3 samples simulated again, 0 differ" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "regenerate: 3 samples simulated again, 0 differ" in out and "note:" not in out
+
+
+def test_regenerate_names_the_generator_version_that_wrote_the_dataset(built, tmp_path, capsys):
+    root, _, _ = built
+    copy = tmp_path / "older"
+    shutil.copytree(root, copy)
+    manifest = read_manifest(copy)
+    write_manifest(copy, manifest.shards, {**manifest.extra, "generator_version": "0.0.1"})
+    assert regenerate(copy, count=2).stored_version == "0.0.1"
+    assert regenerate(root, count=2).stored_version == datagen.__version__
+    main(["verify", str(copy), "--regenerate", "2"])
+    assert (f"note: written by datagen 0.0.1, regenerated with {datagen.__version__}; "
+            "bit equality holds within one version") in capsys.readouterr().out
 
 
 def test_build_without_a_config_uses_the_built_in_quick_config(tmp_path, capsys):
