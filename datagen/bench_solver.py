@@ -21,6 +21,7 @@ from datagen.physics import GearPair, MeshTable, RootCrack, SampleGrid, Scenario
 from datagen.physics.speed import SinusoidalSpeed
 
 WORKERS = 2
+ROUNDS = 5
 
 
 def _scenario(phase_rad: float = 0.0) -> Scenario:
@@ -75,25 +76,33 @@ def _baseline_worker(duration_s: float) -> float:
 
 
 def run(quick: bool = False) -> dict:
-    """Measure both solvers; returns the figures as a dict (see :func:`report`)."""
-    signals, baseline_s = (4, 0.02) if quick else (60, 0.2)
+    """Measure both solvers; returns the figures as a dict (see :func:`report`).
+
+    The product runs ``ROUNDS`` rounds (each: both workers simulate their records, the round's
+    rate is all records over the slower worker's time); the figure is the median round, since
+    the other tenants of a shared machine slow single rounds by up to 2x.
+    """
+    signals, baseline_s, rounds = (4, 0.02, 1) if quick else (60, 0.2, ROUNDS)
     duration_s = 1.0
     with Parallel(n_jobs=WORKERS, backend="loky") as parallel:
         parallel(delayed(_pin_threads)() for _ in range(WORKERS))
         start = time.perf_counter()
-        product = parallel(delayed(_product_worker)(signals, duration_s) for _ in range(WORKERS))
+        product = [parallel(delayed(_product_worker)(signals, duration_s) for _ in range(WORKERS))
+                   for _ in range(rounds)]
         product_wall = time.perf_counter() - start
         start = time.perf_counter()
         parallel(delayed(_baseline_worker)(baseline_s) for _ in range(WORKERS))
         baseline_wall = time.perf_counter() - start
-    steady = max(p["steady_s"] for p in product)
-    solver_rate = WORKERS * signals * duration_s / steady
+    round_rates = [WORKERS * signals * duration_s / max(p["steady_s"] for p in workers)
+                   for workers in product]
+    solver_rate = float(np.median(round_rates))
     baseline_rate = WORKERS * baseline_s / baseline_wall
     return {
         "solver_signal_s_per_s": solver_rate,
+        "solver_rounds_signal_s_per_s": round_rates,
         "baseline_signal_s_per_s": baseline_rate,
         "speedup": solver_rate / baseline_rate,
-        "first_call_s": max(p["first_call_s"] for p in product),
+        "first_call_s": max(p["first_call_s"] for p in product[0]),
         "solver_wall_s": product_wall,
         "signals": WORKERS * signals,
         "workers": WORKERS,
@@ -106,7 +115,10 @@ def report(result: dict) -> str:
         "6-DOF solver, default pair, cracked tooth (q = 0.5 q_max), 15 Hz +/- 5 % at 1 Hz, 20 kHz, "
         f"{result['workers']} workers:",
         f"  product (ETDRK4, numba)      {result['solver_signal_s_per_s']:10.1f} signal-s per s "
-        f"({result['signals']} one-second records; target >= 500)",
+        f"(median of {len(result['solver_rounds_signal_s_per_s'])} rounds of {result['signals']} "
+        "one-second records; target >= 500)",
+        "  rounds                       "
+        + " ".join(f"{rate:.0f}" for rate in result["solver_rounds_signal_s_per_s"]),
         f"  baseline (LSODA rtol 1e-6)   {result['baseline_signal_s_per_s']:10.3f} signal-s per s",
         f"  speedup                      {result['speedup']:10.0f} x (target >= 300)",
         f"  first call in a fresh worker {result['first_call_s']:10.2f} s (numba cache load or "

@@ -246,8 +246,8 @@ def assemble_response(
     """
     record = grid.record_slice()
     t = grid.times()[record]
-    arrays = {name: _interval_mean(velocities[row], record, grid.dt)
-              for row, name in enumerate(("accel_pinion_y", "accel_gear_y", "accel_pinion_x", "accel_gear_x"))}
+    accelerations = _interval_mean(np.asarray(velocities), record, grid.dt)
+    arrays = dict(zip(("accel_pinion_y", "accel_gear_y", "accel_pinion_x", "accel_gear_x"), accelerations))
     arrays["dte"] = dte[record]
     if traces is not None:
         arrays.update({name: trace[record] for name, trace in traces.items()})
@@ -259,8 +259,10 @@ def assemble_response(
 
 
 def _interval_mean(velocity: np.ndarray, record: slice, dt: float) -> np.ndarray:
-    """Mean acceleration over (t_k - dt, t_k] for the grid points of ``record``."""
-    return (velocity[record] - velocity[record.start - 1: record.stop - 1]) / dt
+    """Mean acceleration over (t_k - dt, t_k] for the grid points of ``record`` (last axis)."""
+    accel = velocity[..., record] - velocity[..., record.start - 1: record.stop - 1]
+    accel /= dt
+    return accel
 
 
 def check_scenario(scenario: Scenario, grid: SampleGrid) -> None:

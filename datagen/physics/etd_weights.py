@@ -51,7 +51,8 @@ SCALARS = 12
 MODE_STRIDE = 20
 """Reals per mode in the final-update block: 10 complex weights."""
 DEGREE = 9
-"""Degree of the interpolating polynomial on each piece of [0, h_nom]."""
+"""Degree of the interpolating polynomial on each piece of [0, h_nom] (written out in
+:func:`interpolated_weights`)."""
 PIECE_HALF_WIDTH_Z = 0.2
 """Largest |lambda| times the half-width of a piece."""
 _TAYLOR_BELOW = 0.25
@@ -142,15 +143,25 @@ def step_weights(lam, beta, n, nc, rows_re, rows_im, h, out):
 @numba.njit(cache=True, inline="always", fastmath={"contract"})
 def interpolated_weights(coef, n_pieces, h, h_nom, count, out):
     """Weights of a step of length 0 < ``h`` <= ``h_nom`` from the piecewise polynomials ``coef``
-    (pieces, DEGREE + 1, >= count) of one type, by Horner's rule over all weights at once."""
+    (pieces, DEGREE + 1, >= count) of one type, by Horner's rule, weight by weight.
+
+    The rule is written out for DEGREE = 9: numba keeps the partial sums in registers then
+    (twice as fast as sweeping all weights once per degree).
+    """
     width = h_nom / n_pieces
     p = min(int(h / width), n_pieces - 1)
     x = (h - (p + 0.5) * width) / (0.5 * width)
+    c = coef[p]
     for k in range(count):
-        out[k] = coef[p, DEGREE, k]
-    for d in range(DEGREE - 1, -1, -1):
-        for k in range(count):
-            out[k] = out[k] * x + coef[p, d, k]
+        acc = c[9, k] * x + c[8, k]
+        acc = acc * x + c[7, k]
+        acc = acc * x + c[6, k]
+        acc = acc * x + c[5, k]
+        acc = acc * x + c[4, k]
+        acc = acc * x + c[3, k]
+        acc = acc * x + c[2, k]
+        acc = acc * x + c[1, k]
+        out[k] = acc * x + c[0, k]
 
 
 @numba.njit(cache=True)

@@ -332,11 +332,20 @@ def plan_steps(scenario: Scenario, grid: SampleGrid) -> StepPlan:
 
 def initial_state(scenario: Scenario, stage: np.ndarray) -> np.ndarray:
     """Static state z = (q, 0) under the drive force with the coefficients ``stage`` frozen."""
-    k, psi, chi, force = stage
-    system = frozen_system(scenario.params, scenario.pair, stiffness=k, psi=psi, chi=chi,
-                           mesh_damping=scenario.mesh_damping)
-    q = np.linalg.solve(system.stiffness, force * E_DRIVE)
-    return np.concatenate([q, np.zeros(5)])
+    k, psi, chi, force = (float(v) for v in stage)
+    unit = _static_unit_deflection(scenario.params, scenario.pair, k, psi, chi, scenario.mesh_damping)
+    return np.concatenate([force * unit, np.zeros(5)])
+
+
+@lru_cache(maxsize=64)
+def _static_unit_deflection(params, pair, k: float, psi: float, chi: float,
+                            mesh_damping: float) -> np.ndarray:
+    """K^{-1} e_drive of the frozen system: the static deflection per newton of drive force
+    (cached: the samples of a specimen start at the same angle)."""
+    system = frozen_system(params, pair, stiffness=k, psi=psi, chi=chi, mesh_damping=mesh_damping)
+    unit = np.linalg.solve(system.stiffness, E_DRIVE)
+    unit.flags.writeable = False
+    return unit
 
 
 @numba.njit(inline="always", **KERNEL_FLAGS)
