@@ -10,14 +10,15 @@ and, for the line-of-action modes, the delta and delta' rows times e^{z/2} and e
 scalars that give the stage values of delta and delta' from the stage forcings (Q = (h/2)
 phi_1(z/2)); Cox & Matthews (2002), eq. 26-29. The weights are entire functions of h.
 
-Steps of the nominal length share one exact set per segment type. Steps cut short by a
-breakpoint (about 1,800 per signal-second) would each need transcendental functions of every
-mode; instead each type's weights are interpolated in h: [0, h_nom] is cut into pieces on which
-|lambda| times the half-width is at most 0.2, and on each the weights are the degree-9
-polynomial through the exact weights at the Chebyshev points. The truncation error of such an
-interpolant is about 2 (0.1)^10 / 10! = 6e-17 of the weight's size [3]_: the polynomial is the
-exact weight to rounding (measured against 30-digit arithmetic: at most 2e-13 relative, as the
-direct evaluation), at a third of the cost.
+All of them are products of six basic functions of each mode (e^{z}, e^{z/2}, Q, f1, f2, f3)
+with constants of the type. Steps of the nominal length share one exact set per segment type.
+Steps cut short by a breakpoint (about 1,800 per signal-second) would each need transcendental
+functions of every mode; instead the basic functions are interpolated in h: [0, h_nom] is cut
+into pieces on which |lambda| times the half-width is at most 0.2, and on each a basic function
+is the degree-9 polynomial through its exact values at the Chebyshev points. The truncation
+error of such an interpolant is about 2 (0.1)^10 / 10! = 6e-17 of the function's size [3]_:
+the weights so made are the exact ones to rounding (measured against 30-digit arithmetic: at
+most 2e-13 relative, as the direct evaluation), at a quarter of the cost.
 
 Flat layout of one weight set (``count = 12 + 8 nc + 20 n`` reals):
 
@@ -50,9 +51,11 @@ SCALARS = 12
 """Stage scalars at the front of a weight set."""
 MODE_STRIDE = 20
 """Reals per mode in the final-update block: 10 complex weights."""
+BASIC = 12
+"""Reals per mode of :func:`basic_functions`: six complex values."""
 DEGREE = 9
 """Degree of the interpolating polynomial on each piece of [0, h_nom] (written out in
-:func:`interpolated_weights`)."""
+:func:`interpolated_basic`)."""
 PIECE_HALF_WIDTH_Z = 0.2
 """Largest |lambda| times the half-width of a piece."""
 _TAYLOR_BELOW = 0.25
@@ -100,30 +103,44 @@ def _phi123(z, em1):
 
 
 @numba.njit(cache=True)
-def step_weights(lam, beta, n, nc, rows_re, rows_im, h, out):
-    """Exact weights of a step of length ``h`` into ``out`` (flat layout of the module notes).
-
-    ``lam`` (n,) and ``beta`` (n, 3) are the type's kept eigenvalues and forcing images, the
-    first ``nc`` on the line of action; ``rows_re``/``rows_im`` (>= 2, n) the delta and delta'
-    rows of the modal state.
-    """
-    out[:SCALARS] = 0.0
-    modal = SCALARS + 8 * nc
+def basic_functions(lam, n, h, out):
+    """The six scalar functions of each mode for a step of length ``h`` into ``out`` (12 n
+    reals, mode by mode, real and imaginary parts): e^{z}, e^{z/2}, Q = (h/2) phi_1(z/2), f1,
+    f2, f3 at z = lambda_j h."""
     for j in range(n):
         z = lam[j] * h
         em1_half, em1 = _expm1_half(z)
         half, _, _ = _phi123(0.5 * z, em1_half)
         p1, p2, p3 = _phi123(z, em1)
-        e2 = em1_half + 1.0
-        e = em1 + 1.0
-        q = 0.5 * h * half
+        values = (em1 + 1.0, em1_half + 1.0, 0.5 * h * half, h * (p1 - 3.0 * p2 + 4.0 * p3),
+                  h * (p2 - 2.0 * p3), h * (4.0 * p3 - p2))
+        for f in range(6):
+            out[BASIC * j + 2 * f] = values[f].real
+            out[BASIC * j + 2 * f + 1] = values[f].imag
+
+
+@numba.njit(cache=True, inline="always", fastmath={"contract"})
+def assemble_weights(basic, beta, n, nc, rows_re, rows_im, out):
+    """The flat weight set (module notes) from the modes' :func:`basic_functions`.
+
+    ``beta`` (n, 3) are the forcing images, the first ``nc`` modes on the line of action;
+    ``rows_re``/``rows_im`` (>= 2, n) the delta and delta' rows of the modal state.
+    """
+    for k in range(SCALARS):
+        out[k] = 0.0
+    modal = SCALARS + 8 * nc
+    for j in range(n):
+        b = BASIC * j
+        e = complex(basic[b], basic[b + 1])
+        e2 = complex(basic[b + 2], basic[b + 3])
+        q = complex(basic[b + 4], basic[b + 5])
         base = modal + MODE_STRIDE * j
         out[base] = e.real
         out[base + 1] = e.imag
-        scale = (h * (p1 - 3.0 * p2 + 4.0 * p3), 2.0 * h * (p2 - 2.0 * p3), h * (4.0 * p3 - p2))
         for m in range(3):
+            scale = complex(basic[b + 6 + 2 * m], basic[b + 7 + 2 * m]) * (2.0 if m == 1 else 1.0)
             for i in range(3):
-                v = scale[m] * beta[j, i]
+                v = scale * beta[j, i]
                 out[base + 2 * (1 + 3 * m + i)] = v.real
                 out[base + 2 * (1 + 3 * m + i) + 1] = v.imag
         if j < nc:
@@ -134,19 +151,27 @@ def step_weights(lam, beta, n, nc, rows_re, rows_im, h, out):
                 out[SCALARS + 2 * (r * nc + j) + 1] = half_row.imag
                 out[SCALARS + 2 * ((2 + r) * nc + j)] = full_row.real
                 out[SCALARS + 2 * ((2 + r) * nc + j) + 1] = full_row.imag
-                for i in range(3):
+                for i in range(2):  # beta[j, 2] = 0 on the line of action
                     qb = q * beta[j, i]
                     out[6 * r + i] += (row * qb).real
                     out[6 * r + 3 + i] += (half_row * qb).real
 
 
+@numba.njit(cache=True)
+def step_weights(lam, beta, n, nc, rows_re, rows_im, h, out):
+    """Exact weights of a step of length ``h`` into ``out`` (flat layout of the module notes)."""
+    basic = np.empty(BASIC * n)
+    basic_functions(lam, n, h, basic)
+    assemble_weights(basic, beta, n, nc, rows_re, rows_im, out)
+
+
 @numba.njit(cache=True, inline="always", fastmath={"contract"})
-def interpolated_weights(coef, n_pieces, h, h_nom, count, out):
-    """Weights of a step of length 0 < ``h`` <= ``h_nom`` from the piecewise polynomials ``coef``
-    (pieces, DEGREE + 1, >= count) of one type, by Horner's rule, weight by weight.
+def interpolated_basic(coef, n_pieces, h, h_nom, count, out):
+    """:func:`basic_functions` of a step of length 0 < ``h`` <= ``h_nom`` from the piecewise
+    polynomials ``coef`` (pieces, DEGREE + 1, >= count) of one type, by Horner's rule.
 
     The rule is written out for DEGREE = 9: numba keeps the partial sums in registers then
-    (twice as fast as sweeping all weights once per degree).
+    (twice as fast as sweeping all values once per degree).
     """
     width = h_nom / n_pieces
     p = min(int(h / width), n_pieces - 1)
@@ -165,6 +190,12 @@ def interpolated_weights(coef, n_pieces, h, h_nom, count, out):
 
 
 @numba.njit(cache=True)
+def _sampled_basic(lam, n, steps, out):
+    for m in range(steps.shape[0]):
+        basic_functions(lam, n, steps[m], out[m])
+
+
+@numba.njit(cache=True)
 def _sampled_weights(lam, beta, n, nc, rows_re, rows_im, steps, out):
     for m in range(steps.shape[0]):
         step_weights(lam, beta, n, nc, rows_re, rows_im, steps[m], out[m])
@@ -172,13 +203,13 @@ def _sampled_weights(lam, beta, n, nc, rows_re, rows_im, steps, out):
 
 @dataclass(frozen=True)
 class StepWeights:
-    """Weights of every segment type: exact at the nominal step, piecewise polynomial below it."""
+    """Weights of every segment type: exact at the nominal step; below it, piecewise
+    polynomials of the modes' basic functions."""
 
     h_nom: float
     nominal: np.ndarray  # (T, W) flat weight sets at h_nom
-    coef: np.ndarray  # (T, P, DEGREE + 1, W) monomial coefficients in the piece's local x
+    coef: np.ndarray  # (T, P, DEGREE + 1, 12 * 10) monomial coefficients in the piece's local x
     pieces: np.ndarray  # (T,) pieces of each type
-    count: np.ndarray  # (T,) reals used in each type's weight set
 
 
 def chebyshev_points() -> np.ndarray:
@@ -189,24 +220,22 @@ def chebyshev_points() -> np.ndarray:
 def fit_step_weights(lam: np.ndarray, beta: np.ndarray, n_modes: np.ndarray,
                      n_coupled: np.ndarray, rows_re: np.ndarray, rows_im: np.ndarray,
                      h_nom: float) -> StepWeights:
-    """Exact nominal weights and piecewise interpolants in h of every type (arrays over types,
-    modes padded as in :class:`datagen.physics.solver.ModalData`)."""
-    n_types = len(n_modes)
+    """Exact nominal weights and piecewise interpolants in h of the basic functions of every
+    type (arrays over types, modes padded as in :class:`datagen.physics.solver.ModalData`)."""
+    n_types, n_max = lam.shape
     width = max(weight_count(int(n), int(c)) for n, c in zip(n_modes, n_coupled))
     pieces = np.array([max(1, math.ceil(np.abs(lam[t, :n_modes[t]]).max() * h_nom
                                         / (2 * PIECE_HALF_WIDTH_Z))) for t in range(n_types)])
     nominal = np.zeros((n_types, width))
-    coef = np.zeros((n_types, int(pieces.max()), DEGREE + 1, width))
+    coef = np.zeros((n_types, int(pieces.max()), DEGREE + 1, BASIC * n_max))
     x = chebyshev_points()
     vandermonde = x[:, None] ** np.arange(DEGREE + 1)[None, :]
     for t in range(n_types):
         n, nc, p = int(n_modes[t]), int(n_coupled[t]), int(pieces[t])
-        args = (lam[t], beta[t], n, nc, rows_re[t], rows_im[t])
-        _sampled_weights(*args, np.array([h_nom]), nominal[t:t + 1])
-        piece_width = h_nom / p
-        steps = ((np.arange(p)[:, None] + 0.5 + 0.5 * x[None, :]) * piece_width).ravel()
-        sampled = np.zeros((len(steps), width))
-        _sampled_weights(*args, steps, sampled)
-        coef[t, :p] = np.linalg.solve(vandermonde[None], sampled.reshape(p, DEGREE + 1, width))
-    count = np.array([weight_count(int(n), int(c)) for n, c in zip(n_modes, n_coupled)])
-    return StepWeights(h_nom=h_nom, nominal=nominal, coef=coef, pieces=pieces, count=count)
+        _sampled_weights(lam[t], beta[t], n, nc, rows_re[t], rows_im[t], np.array([h_nom]),
+                         nominal[t:t + 1])
+        steps = ((np.arange(p)[:, None] + 0.5 + 0.5 * x[None, :]) * (h_nom / p)).ravel()
+        sampled = np.zeros((len(steps), BASIC * n_max))
+        _sampled_basic(lam[t], n, steps, sampled)
+        coef[t, :p] = np.linalg.solve(vandermonde[None], sampled.reshape(p, DEGREE + 1, -1))
+    return StepWeights(h_nom=h_nom, nominal=nominal, coef=coef, pieces=pieces)

@@ -32,7 +32,9 @@ import numpy as np
 from datagen.physics.dynamics import (
     E_DRIVE, E_FRICTION, SampleGrid, Scenario, frozen_system, mesh_direction,
 )
-from datagen.physics.etd_weights import SCALARS, StepWeights, fit_step_weights, interpolated_weights
+from datagen.physics.etd_weights import (
+    BASIC, SCALARS, StepWeights, assemble_weights, fit_step_weights, interpolated_basic,
+)
 from datagen.physics.mesh_table import TWO_PI
 
 KERNEL_FLAGS = {"cache": True, "fastmath": {"contract"}}
@@ -371,7 +373,7 @@ def _forcing(delta, vel, st, s, ref, mu, c_m):
 
 @numba.njit(**KERNEL_FLAGS)
 def _kernel(times, angle, speed_hz, force, out_index, bounds, values, segment_type, n_modes,
-            n_coupled, project, rebuild, rows, ref, h_nom, nominal, coef, pieces, count, mu, c_m,
+            n_coupled, project, rebuild, rows, ref, h_nom, nominal, coef, pieces, beta, mu, c_m,
             z0, with_x, out):
     """Integrate; write y1', y2', x1', x2' (the x rows only ``with_x``), delta, k_m, angle and
     speed at the output points into the rows of ``out`` (8, n_grid).
@@ -387,6 +389,7 @@ def _kernel(times, angle, speed_hz, force, out_index, bounds, values, segment_ty
     wi = np.zeros(N_STATES)
     z = z0.copy()
     interpolated = np.empty(nominal.shape[1])
+    basic = np.empty(BASIC * N_STATES)
     cur = -1
     walk = np.array([0, math.floor(angle[0] / TWO_PI)], np.int64)
     st = np.empty((3, 4))
@@ -415,8 +418,8 @@ def _kernel(times, angle, speed_hz, force, out_index, bounds, values, segment_ty
         if abs(h - h_nom) <= 1e-9 * h_nom:
             wt = nominal[ty]
         else:
-            interpolated_weights(coef[ty], pieces[ty], h, h_nom, count[ty] if with_x else
-                                 SCALARS + 28 * nc, interpolated)
+            interpolated_basic(coef[ty], pieces[ty], h, h_nom, BASIC * n, basic)
+            assemble_weights(basic, beta[ty], n, nc, rows[0, ty], rows[1, ty], interpolated)
             wt = interpolated
         rf = ref[ty]
         r = SCALARS
@@ -495,7 +498,7 @@ def solve_fast(scenario: Scenario, grid: SampleGrid, z0: np.ndarray | None = Non
     w = modal.weights
     _kernel(plan.times, plan.angle, plan.speed_hz, plan.force, plan.out_index, table.bounds,
             table.values, modal.segment_type, modal.n_modes, modal.n_coupled, modal.project,
-            modal.rebuild, modal.rows, modal.ref, plan.h_nom, w.nominal, w.coef, w.pieces, w.count,
+            modal.rebuild, modal.rows, modal.ref, plan.h_nom, w.nominal, w.coef, w.pieces, modal.beta,
             scenario.params.friction_coeff, scenario.mesh_damping, np.asarray(z0, float),
             normal_to_line_of_action, out)
     traces = {"angle_rad": out[6], "speed_hz": out[7], "mesh_stiffness": out[5]}

@@ -1,5 +1,6 @@
 """ETDRK4 step weights: the direct evaluation against the phi-function series, and the piecewise
-polynomials used for steps cut short by a breakpoint against the direct evaluation.
+polynomials of the basic functions, used for steps cut short by a breakpoint, against the direct
+evaluation.
 
 Tolerances: the direct evaluation carries the rounding of the phi-function recurrence (Kassam &
 Trefethen 2005 discuss its cancellation near z = 0), measured up to 1.5e-13 of a weight's size
@@ -63,10 +64,13 @@ def test_interpolated_weights_equal_the_direct_ones_on_every_piece(modal):
     for t in range(len(modal.n_modes)):
         steps = np.concatenate([rng.uniform(0.0, H_NOM, 300), [1e-13, H_NOM / w.pieces[t], H_NOM]])
         want = exact(modal, t, steps)
+        n, nc = int(modal.n_modes[t]), int(modal.n_coupled[t])
         got = np.zeros_like(want)
+        basic = np.zeros(etd.BASIC * n)
         for k, h in enumerate(steps):
-            etd.interpolated_weights(w.coef[t], w.pieces[t], h, H_NOM, w.count[t], got[k])
-        count = w.count[t]
+            etd.interpolated_basic(w.coef[t], w.pieces[t], h, H_NOM, etd.BASIC * n, basic)
+            etd.assemble_weights(basic, modal.beta[t], n, nc, modal.rows[0, t], modal.rows[1, t], got[k])
+        count = etd.weight_count(n, nc)
         scale = np.abs(want[:, :count]).max(axis=0)
         size = np.maximum(scale[0::2], scale[1::2]).repeat(2)  # a complex weight's size
         used = size > 0  # structurally zero weights (friction normal to the line of action)
