@@ -5,13 +5,17 @@ The case: default 19/48 pair, pinion tooth crack of half its validity limit at 4
 simulates records that differ in the phase of the fluctuation (one specimen, many samples, as
 ``datagen build`` does); the table and the modal data are built once per worker. The baseline is
 scipy ``solve_ivp`` LSODA at rtol 1e-6 on the same model and table, integrating straight across
-the stiffness jumps, also two in parallel.
+the stiffness jumps, also two in parallel. The product figure is the median of five rounds; the
+one-off numba compilation is timed apart, in a fresh interpreter with an empty cache.
 """
 
 from __future__ import annotations
 
 import math
 import os
+import subprocess
+import sys
+import tempfile
 import time
 
 import numpy as np
@@ -75,6 +79,25 @@ def _baseline_worker(duration_s: float) -> float:
     return time.perf_counter() - start
 
 
+_COLD_START = """
+import time
+start = time.perf_counter()
+from datagen.bench_solver import _scenario
+from datagen.physics import SampleGrid, simulate
+simulate(_scenario(0.0), SampleGrid(duration_s=0.01))
+print(time.perf_counter() - start)
+"""
+
+
+def cold_start_s() -> float:
+    """Seconds from import to the first simulated record in a fresh interpreter with an empty
+    numba cache: the one-off compilation that ``cache=True`` saves every later process."""
+    with tempfile.TemporaryDirectory() as cache:
+        done = subprocess.run([sys.executable, "-c", _COLD_START], capture_output=True, text=True,
+                              check=True, env={**os.environ, "NUMBA_CACHE_DIR": cache})
+    return float(done.stdout.split()[-1])
+
+
 def run(quick: bool = False) -> dict:
     """Measure both solvers; returns the figures as a dict (see :func:`report`).
 
@@ -103,6 +126,7 @@ def run(quick: bool = False) -> dict:
         "baseline_signal_s_per_s": baseline_rate,
         "speedup": solver_rate / baseline_rate,
         "first_call_s": max(p["first_call_s"] for p in product[0]),
+        "compile_cold_s": None if quick else cold_start_s(),
         "solver_wall_s": product_wall,
         "signals": WORKERS * signals,
         "workers": WORKERS,
@@ -123,4 +147,7 @@ def report(result: dict) -> str:
         f"  speedup                      {result['speedup']:10.0f} x (target >= 300)",
         f"  first call in a fresh worker {result['first_call_s']:10.2f} s (numba cache load or "
         "compile, table and modal setup; not counted above)",
+        *([] if result["compile_cold_s"] is None else [
+            f"  cold start, empty numba cache {result['compile_cold_s']:9.2f} s (import and "
+            "compilation, once per machine)"]),
     ])
