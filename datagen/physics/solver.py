@@ -14,6 +14,14 @@ with Q = (h/2) phi_1(lh/2), f1 = h (phi_1 - 3 phi_2 + 4 phi_3), f2 = h (phi_2 - 
 f3 = h (4 phi_3 - phi_2) at lh, phi_k the exponential-integrator functions. g holds the three
 scalars (k_m - k_ref) delta, F_drive - mu (chi - chi_ref) F_m and mu (psi - psi_ref) F_m.
 
+Nominal steps use one exact weight set per segment type; the two steps into which a breakpoint
+cuts a nominal step use interpolated weights (:mod:`datagen.physics.etd_weights`). The x
+bearings do not act on the line of action, so the system is block-triangular: that structure
+is made exact (:func:`_decouple`) and the kernel skips the products it zeroes. Measured cost
+on this machine (one process, 1 s at 20 kHz, all outputs): about 2.9 ms per record, of which
+the kernel takes 2.0 ms (about 60 ns per 50-us step for the dynamics and coefficient look-ups,
+18 ns per output sample, 300 ns per breakpoint crossing) and the step plan 0.6 ms.
+
 References
 ----------
 .. [1] S. M. Cox, P. C. Matthews, J. Comput. Phys. 176 (2002) 430-455.
@@ -160,10 +168,6 @@ class StepPlan:
     force: np.ndarray  # (n + 1,) drive force
     out_index: np.ndarray  # (n,) output grid index each step ends on, or -1
     h_nom: float  # nominal (longest) step
-
-    def at_outputs(self, values: np.ndarray) -> np.ndarray:
-        """``values`` at the boundaries that are output grid points (the first included)."""
-        return values[np.concatenate([[0], np.flatnonzero(self.out_index >= 0) + 1])]
 
 
 def breakpoint_times(scenario: Scenario, end_s: float, *, step_s: float | None = None,
