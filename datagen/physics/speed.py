@@ -530,13 +530,14 @@ def _sine_sum_grid(mean_hz, terms, step_s, n):
         a = terms[m, 1]
         p = terms[m, 2]
         rot = complex(math.cos(w * step_s), math.sin(w * step_s))
+        offset, a_over_w, a_w = a * math.cos(p) / w, a / w, a * w
         z = 0j
         for k in range(n):
             if k % 256 == 0:
                 z = complex(math.cos(w * k * step_s + p), math.sin(w * k * step_s + p))
-            angle[k] += a * (math.cos(p) - z.real) / w
+            angle[k] += offset - a_over_w * z.real
             speed[k] += a * z.imag
-            accel[k] += a * w * z.real
+            accel[k] += a_w * z.real
             z = z * rot
     for k in range(n):
         angle[k] *= _TWO_PI * mean_hz
