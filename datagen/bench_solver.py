@@ -26,6 +26,10 @@ from datagen.physics.speed import SinusoidalSpeed
 
 WORKERS = 2
 ROUNDS = 5
+CHUNK = 20
+"""Records per task."""
+CHUNKS = 8
+"""Tasks per round: 160 one-second records."""
 
 
 def _scenario(phase_rad: float = 0.0) -> Scenario:
@@ -54,17 +58,21 @@ def _pin_threads() -> None:
     threadpool_limits(1)
 
 
-def _product_worker(signals: int, duration_s: float) -> dict:
-    """Simulate ``signals`` records in this process; time the first call and the rest."""
+def _warm_worker(duration_s: float) -> dict:
+    """Pin the threads and simulate one record in this process, timing it (numba cache load or
+    compilation, table and modal setup)."""
     _pin_threads()
+    start = time.perf_counter()
+    simulate(_scenario(0.0), SampleGrid(duration_s=duration_s))
+    return {"first_call_s": time.perf_counter() - start, "pid": os.getpid()}
+
+
+def _product_chunk(first: int, signals: int, total: int, duration_s: float) -> None:
+    """Simulate records ``first`` .. ``first + signals - 1`` of ``total`` (fluctuation phases
+    spread over the circle)."""
     grid = SampleGrid(duration_s=duration_s)
-    start = time.perf_counter()
-    simulate(_scenario(0.0), grid)
-    first = time.perf_counter() - start
-    start = time.perf_counter()
-    for k in range(signals):
-        simulate(_scenario(2 * math.pi * (k + 1) / (signals + 1)), grid)
-    return {"first_call_s": first, "steady_s": time.perf_counter() - start, "pid": os.getpid()}
+    for k in range(first, first + signals):
+        simulate(_scenario(2 * math.pi * (k + 1) / (total + 1)), grid)
 
 
 def _baseline_worker(duration_s: float) -> float:
@@ -101,23 +109,26 @@ def cold_start_s() -> float:
 def run(quick: bool = False) -> dict:
     """Measure both solvers; returns the figures as a dict (see :func:`report`).
 
-    The product runs ``ROUNDS`` rounds (each: both workers simulate their records, the round's
-    rate is all records over the slower worker's time); the figure is the median round, since
-    the other tenants of a shared machine slow single rounds by up to 2x.
+    The product runs ``ROUNDS`` rounds; in each, the two workers take chunks of ``CHUNK``
+    records as they come free (as ``datagen build`` does), and the round's rate is its records
+    over its wall time in this process. The figure is the median round, since the other tenants
+    of a shared machine slow single rounds by up to 2x.
     """
-    signals, baseline_s, rounds = (4, 0.02, 1) if quick else (60, 0.2, ROUNDS)
+    chunks, baseline_s, rounds = (2, 0.02, 1) if quick else (CHUNKS, 0.2, ROUNDS)
+    total = chunks * CHUNK
     duration_s = 1.0
     with Parallel(n_jobs=WORKERS, backend="loky") as parallel:
-        parallel(delayed(_pin_threads)() for _ in range(WORKERS))
-        start = time.perf_counter()
-        product = [parallel(delayed(_product_worker)(signals, duration_s) for _ in range(WORKERS))
-                   for _ in range(rounds)]
-        product_wall = time.perf_counter() - start
+        warm = parallel(delayed(_warm_worker)(duration_s) for _ in range(WORKERS))
+        round_walls = []
+        for _ in range(rounds):
+            start = time.perf_counter()
+            parallel(delayed(_product_chunk)(c * CHUNK, CHUNK, total, duration_s)
+                     for c in range(chunks))
+            round_walls.append(time.perf_counter() - start)
         start = time.perf_counter()
         parallel(delayed(_baseline_worker)(baseline_s) for _ in range(WORKERS))
         baseline_wall = time.perf_counter() - start
-    round_rates = [WORKERS * signals * duration_s / max(p["steady_s"] for p in workers)
-                   for workers in product]
+    round_rates = [total * duration_s / wall for wall in round_walls]
     solver_rate = float(np.median(round_rates))
     baseline_rate = WORKERS * baseline_s / baseline_wall
     return {
@@ -125,10 +136,10 @@ def run(quick: bool = False) -> dict:
         "solver_rounds_signal_s_per_s": round_rates,
         "baseline_signal_s_per_s": baseline_rate,
         "speedup": solver_rate / baseline_rate,
-        "first_call_s": max(p["first_call_s"] for p in product[0]),
+        "first_call_s": max(w["first_call_s"] for w in warm),
         "compile_cold_s": None if quick else cold_start_s(),
-        "solver_wall_s": product_wall,
-        "signals": WORKERS * signals,
+        "solver_wall_s": sum(round_walls),
+        "signals": total,
         "workers": WORKERS,
     }
 

@@ -227,9 +227,14 @@ class SampleGrid:
     def settle_samples(self) -> int:
         return max(1, int(math.ceil(self.settle_s * self.fs_hz)))
 
+    @property
+    def points(self) -> int:
+        """Number of grid times from 0, settle included (one extra for the first interval average)."""
+        return self.settle_samples + self.samples + 1
+
     def times(self) -> np.ndarray:
         """All grid times from 0, settle included (one extra for the first interval average)."""
-        return np.arange(self.settle_samples + self.samples + 1) * self.dt
+        return np.arange(self.points) * self.dt
 
     def record_slice(self) -> slice:
         return slice(self.settle_samples + 1, self.settle_samples + 1 + self.samples)
@@ -245,7 +250,7 @@ def assemble_response(
     already (the fast solver has them); otherwise they are evaluated here.
     """
     record = grid.record_slice()
-    t = grid.times()[record]
+    t = np.arange(record.start, record.stop) * grid.dt
     accelerations = _interval_mean(np.asarray(velocities), record, grid.dt)
     arrays = dict(zip(("accel_pinion_y", "accel_gear_y", "accel_pinion_x", "accel_gear_x"), accelerations))
     arrays["dte"] = dte[record]
@@ -267,7 +272,7 @@ def _interval_mean(velocity: np.ndarray, record: slice, dt: float) -> np.ndarray
 
 def check_scenario(scenario: Scenario, grid: SampleGrid) -> None:
     """Refuse speeds that are not positive, and a sampling too coarse for the mesh frequency."""
-    end = grid.times()[-1]
+    end = (grid.points - 1) * grid.dt
     scenario.profile.check_positive(end)
     f_max = scenario.profile.speed_bounds_hz[1]
     mesh_hz = f_max * scenario.pair.teeth_pinion

@@ -323,7 +323,7 @@ def _first_stage(times, angle, speed_hz, force, bounds, values):
 def plan_steps(scenario: Scenario, grid: SampleGrid) -> StepPlan:
     """Merge the internal step grid with the breakpoint crossings; the motion at every boundary."""
     h, substeps = nominal_step(grid)
-    n_fine = (len(grid.times()) - 1) * substeps + 1
+    n_fine = (grid.points - 1) * substeps + 1
     profile = scenario.profile
     end = (n_fine - 1) * h
     grid_kinematics = np.stack(profile.grid_kinematics(h, n_fine))
@@ -496,7 +496,7 @@ def solve_fast(scenario: Scenario, grid: SampleGrid, z0: np.ndarray | None = Non
     if z0 is None:
         z0 = initial_state(scenario, _first_stage(plan.times, plan.angle, plan.speed_hz,
                                                   plan.force, table.bounds, table.values))
-    out = np.empty((8, len(grid.times())))
+    out = np.empty((8, grid.points))
     if not normal_to_line_of_action:
         out[2:4] = np.nan
     w = modal.weights
