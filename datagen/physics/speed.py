@@ -530,12 +530,12 @@ def _sine_sum_grid(mean_hz, terms, step_s, n):
         a = terms[m, 1]
         p = terms[m, 2]
         rot = complex(math.cos(w * step_s), math.sin(w * step_s))
-        offset, a_over_w, a_w = a * math.cos(p) / w, a / w, a * w
+        cos_p, a_over_w, a_w = math.cos(p), a / w, a * w
         z = 0j
         for k in range(n):
             if k % 256 == 0:
                 z = complex(math.cos(w * k * step_s + p), math.sin(w * k * step_s + p))
-            angle[k] += offset - a_over_w * z.real
+            angle[k] += a_over_w * (cos_p - z.real)  # exactly 0 at t = 0
             speed[k] += a * z.imag
             accel[k] += a_w * z.real
             z = z * rot
