@@ -664,7 +664,7 @@ def regenerate(root: str | os.PathLike, *, count: int, seed: int = 0) -> Regener
             checked.append(sample_id)
             if not _same_row(shard, position[sample_id], row, signals):
                 mismatched.append(sample_id)
-    stored = read_manifest(root).extra.get("generator_version")
+    stored = dataset.manifest.extra.get("generator_version")
     return RegenerateReport(checked=tuple(sorted(checked)), mismatched=tuple(sorted(mismatched)),
                             stored_version=None if stored is None else str(stored))
 

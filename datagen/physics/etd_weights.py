@@ -47,6 +47,10 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
+KERNEL_FLAGS = {"cache": True, "fastmath": {"contract"}}
+"""numba flags of the integration kernel and its weight code: fused multiply-adds allowed (a
+shorter dependency chain per step); no other fast-math licence, so the results are
+deterministic on a given CPU."""
 SCALARS = 12
 """Stage scalars at the front of a weight set."""
 MODE_STRIDE = 20
@@ -119,7 +123,7 @@ def basic_functions(lam, n, h, out):
             out[BASIC * j + 2 * f + 1] = values[f].imag
 
 
-@numba.njit(cache=True, inline="always", fastmath={"contract"})
+@numba.njit(inline="always", **KERNEL_FLAGS)
 def assemble_weights(basic, beta, n, nc, rows_re, rows_im, out):
     """The flat weight set (module notes) from the modes' :func:`basic_functions`.
 
@@ -165,7 +169,7 @@ def step_weights(lam, beta, n, nc, rows_re, rows_im, h, out):
     assemble_weights(basic, beta, n, nc, rows_re, rows_im, out)
 
 
-@numba.njit(cache=True, inline="always", fastmath={"contract"})
+@numba.njit(inline="always", **KERNEL_FLAGS)
 def interpolated_basic(coef, n_pieces, h, h_nom, count, out):
     """:func:`basic_functions` of a step of length 0 < ``h`` <= ``h_nom`` from the piecewise
     polynomials ``coef`` (pieces, DEGREE + 1, >= count) of one type, by Horner's rule.

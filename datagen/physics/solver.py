@@ -41,13 +41,11 @@ from datagen.physics.dynamics import (
     E_DRIVE, E_FRICTION, SampleGrid, Scenario, frozen_system, mesh_direction,
 )
 from datagen.physics.etd_weights import (
-    BASIC, SCALARS, StepWeights, assemble_weights, fit_step_weights, interpolated_basic,
+    BASIC, KERNEL_FLAGS, SCALARS, StepWeights, assemble_weights, fit_step_weights,
+    interpolated_basic,
 )
 from datagen.physics.mesh_table import TWO_PI
 
-KERNEL_FLAGS = {"cache": True, "fastmath": {"contract"}}
-"""numba flags of the integration kernel: fused multiply-adds allowed (a shorter dependency
-chain per step); no other fast-math licence, so the results are deterministic on a given CPU."""
 MAX_STEP_S = 5e-5
 """Longest internal step; the accuracy test holds at this step (one step per 20 kHz sample)."""
 N_STATES = 10
