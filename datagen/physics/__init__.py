@@ -3,11 +3,15 @@
 Pure functions and frozen value objects in SI units; nothing here reads files or configs.
 """
 
-from datagen.physics.crack import RootCrack
-from datagen.physics.dynamics import GearboxParams, Response, SampleGrid, Scenario, simulate
-from datagen.physics.geometry import GearPair
-from datagen.physics.mesh_table import MeshTable
-from datagen.physics.stiffness import StiffnessModel, mesh_stiffness, pair_stiffness
+from datagen.physics.numba_cache import key_cache_on_sources
+
+key_cache_on_sources()  # before any module with cached numba functions is imported
+
+from datagen.physics.crack import RootCrack  # noqa: E402
+from datagen.physics.dynamics import GearboxParams, Response, SampleGrid, Scenario, simulate  # noqa: E402
+from datagen.physics.geometry import GearPair  # noqa: E402
+from datagen.physics.mesh_table import MeshTable  # noqa: E402
+from datagen.physics.stiffness import StiffnessModel, mesh_stiffness, pair_stiffness  # noqa: E402
 
 __all__ = [
     "GearPair", "GearboxParams", "MeshTable", "Response", "RootCrack", "SampleGrid", "Scenario",
