@@ -8,7 +8,8 @@ Seeds. Every draw comes from ``numpy.random.SeedSequence(dataset.seed, spawn_key
 
 - ``key = (0, label, k)`` for a specimen (crack, material, bearings, damping, transfer path),
 - ``key = (1, label, k, j)`` for a sample; its first child draws the operating condition and
-  the SNR, its second the sensor noise,
+  the SNR and noise colour (drawn also when the noise is off, so that switching it off keeps
+  every condition), its second the sensor noise,
 - ``key = (2, label)`` for the split assignment of a class's specimens (:mod:`datagen.dataset.build`),
 - ``key = (3, label)`` for the deal of a class's specimens to the operating regimes
   (:func:`regime_of`; only for configs with ``[[regimes]]``),
@@ -238,9 +239,13 @@ def draw_sample(config: Config, specimen: Specimen, *, index: int) -> Sample:
     mean_hz = op.mean_speed_hz.sample(rng)
     load_nm = op.load_nm.sample(rng)
     exponent = op.load_exponent.sample(rng)
-    snr_db = noise.snr_db.sample(rng) if noise.enabled else math.nan
+    # drawn even with the noise off, so that switching it off keeps every condition: the
+    # noise-free twin of a dataset has the same speeds and loads
+    snr_db = noise.snr_db.sample(rng)
     profile, fluctuation = _profile(config, op, kind, mean_hz, rng)
-    color_alpha = noise.color_alpha.sample(rng) if noise.enabled else math.nan
+    color_alpha = noise.color_alpha.sample(rng)
+    if not noise.enabled:
+        snr_db = color_alpha = math.nan
     load = (ConstantLoad(nominal_torque_nm=load_nm) if exponent == 0.0 else SpeedCoupledLoad(
         nominal_torque_nm=load_nm, reference_speed_hz=mean_hz, exponent=exponent))
     return Sample(
