@@ -1,8 +1,10 @@
 """Classification metrics and the metrics file shared by the CNN and the baselines.
 
 :func:`compute_metrics` turns labels and predictions into accuracy, balanced accuracy,
-macro-F1, the confusion matrix, the mean absolute error in severity classes and accuracy per
-operating-condition bin; :func:`write_metrics` writes them to ``<folder>/metrics-<split>.json``
+macro-F1, recall per class, the confusion matrix, the mean absolute error in severity classes,
+accuracy per operating-condition bin and per regime, and the detection and ordinal scores of
+:mod:`ml.ordinal` (AUROC of healthy against cracked, Spearman correlation of the predicted
+severity with ``crack_ratio``); :func:`write_metrics` writes them to ``<folder>/metrics-<split>.json``
 with the confusion matrix drawn to ``<folder>/confusion-<split>.png``; :func:`format_table`
 renders them for the terminal. Every model reports through these three functions, so every
 metrics file has the same keys.
@@ -19,6 +21,13 @@ import numpy as np
 import pandas as pd
 
 from datagen.dataset.files import atomic_write_bytes, atomic_write_text
+from ml.ordinal import (
+    accuracy_per_group,
+    crack_score,
+    healthy_auroc,
+    predicted_severity,
+    severity_spearman,
+)
 
 __all__ = [
     "CONDITIONS",
@@ -40,7 +49,7 @@ one bin per value."""
 
 def compute_metrics(
     labels: np.ndarray, predictions: np.ndarray, *, class_names: list[str],
-    metadata: pd.DataFrame,
+    metadata: pd.DataFrame, probabilities: np.ndarray | None = None,
 ) -> dict[str, object]:
     """Metrics of predicted against true class indices.
 
@@ -51,7 +60,11 @@ def compute_metrics(
     class_names : list of str
         Name of each class, by index.
     metadata : DataFrame
-        The ``n`` rows' scalar columns; those of :data:`CONDITIONS` present are binned.
+        The ``n`` rows' scalar columns; those of :data:`CONDITIONS` present are binned,
+        ``regime`` groups and ``crack_ratio`` feeds the detection and ordinal scores.
+    probabilities : array_like, shape (n, len(class_names)), optional
+        Predicted class probabilities; the scores of :mod:`ml.ordinal` use them when given
+        (class 0 is the healthy class), else the predicted class.
 
     Returns
     -------
@@ -60,8 +73,11 @@ def compute_metrics(
         present in ``labels``); ``macro_f1`` (mean F1 over the classes present in ``labels``
         or ``predictions``, an F1 with no true positive being 0); ``severity_mae`` (mean
         ``|prediction - label|`` in classes); ``class_names``; ``confusion_matrix`` (rows
-        true, columns predicted); ``per_condition`` (condition -> list of bins, each with
-        ``bin``, ``low``, ``high``, ``n_samples`` and ``accuracy``).
+        true, columns predicted); ``recall_per_class`` (class name -> recall, ``None`` for a
+        class absent from ``labels``); ``per_condition`` (condition -> list of bins, each with
+        ``bin``, ``low``, ``high``, ``n_samples`` and ``accuracy``); ``per_regime`` (regime ->
+        ``n_samples``, ``accuracy``; empty without a ``regime`` column); ``healthy_auroc`` and
+        ``severity_spearman`` (``None`` where undefined or without ``crack_ratio``).
 
     Examples
     --------
@@ -87,6 +103,12 @@ def compute_metrics(
     f1 = np.divide(2 * precision * recall, precision + recall, out=np.zeros(n_classes),
                    where=precision + recall > 0)
     correct = labels == predictions
+    if probabilities is not None:
+        probabilities = np.asarray(probabilities, dtype=float)
+        if probabilities.shape != (len(labels), n_classes):
+            raise ValueError(f"probabilities {probabilities.shape} must have shape "
+                             f"({len(labels)}, {n_classes})")
+    ratio = metadata["crack_ratio"].to_numpy(float) if "crack_ratio" in metadata else None
     return {
         "n_samples": int(len(labels)),
         "accuracy": float(correct.mean()),
@@ -95,8 +117,17 @@ def compute_metrics(
         "severity_mae": float(np.abs(predictions - labels).mean()),
         "class_names": list(class_names),
         "confusion_matrix": confusion.tolist(),
+        "recall_per_class": {name: (float(r) if n else None)
+                             for name, r, n in zip(class_names, recall, support)},
         "per_condition": {column: _accuracy_by_bin(metadata[column].to_numpy(float), correct)
                           for column in CONDITIONS if column in metadata},
+        "per_regime": (accuracy_per_group(metadata["regime"].to_numpy(), correct)
+                       if "regime" in metadata else {}),
+        "healthy_auroc": (None if ratio is None else
+                          healthy_auroc(ratio, crack_score(predictions, probabilities))),
+        "severity_spearman": (None if ratio is None else
+                              severity_spearman(ratio, predicted_severity(predictions,
+                                                                          probabilities))),
     }
 
 
@@ -157,6 +188,10 @@ def format_table(metrics: dict[str, object]) -> str:
         f"  accuracy {metrics['accuracy']:.4f}   balanced accuracy "
         f"{metrics['balanced_accuracy']:.4f}   macro-F1 {metrics['macro_f1']:.4f}   "
         f"severity MAE {metrics['severity_mae']:.4f} classes",
+        f"  AUROC healthy vs cracked {_score(metrics.get('healthy_auroc'))}   Spearman "
+        f"severity vs crack ratio {_score(metrics.get('severity_spearman'))}",
+        "  recall per class: " + ", ".join(
+            f"{name} {_score(r)}" for name, r in metrics.get("recall_per_class", {}).items()),
         "  confusion matrix (rows true, columns predicted):",
         "  " + " " * width + "".join(f" {n:>{width}}" for n in names),
     ]
@@ -166,7 +201,13 @@ def format_table(metrics: dict[str, object]) -> str:
     for column, bins in metrics["per_condition"].items():
         lines += [f"    {column:<14} {b['bin']:<18} n={b['n_samples']:<6d} {b['accuracy']:.4f}"
                   for b in bins]
+    lines += [f"    regime {name:<18} n={g['n_samples']:<6d} {g['accuracy']:.4f}"
+              for name, g in metrics.get("per_regime", {}).items()]
     return "\n".join(lines)
+
+
+def _score(value: float | None) -> str:
+    return "n/a" if value is None else f"{value:.4f}"
 
 
 def pyplot():

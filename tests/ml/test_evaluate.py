@@ -12,7 +12,8 @@ from ml.evaluate import evaluate
 
 KEYS = {"accuracy", "balanced_accuracy", "macro_f1", "confusion_matrix", "per_condition",
         "severity_mae", "n_samples", "class_names", "model", "split", "split_set",
-        "dataset_hash", "loss"}
+        "dataset_hash", "loss", "recall_per_class", "per_regime", "healthy_auroc",
+        "severity_spearman"}
 
 
 @pytest.fixture
