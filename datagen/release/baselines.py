@@ -16,12 +16,18 @@ both baselines' metrics). :func:`results_document` collects the test scores into
 
 ``runs``
     one entry per split set, model and seed: ``accuracy``, ``balanced_accuracy``,
-    ``macro_f1``, ``severity_mae``, ``n_test`` and ``fit_s`` (seconds in that run);
+    ``macro_f1``, ``healthy_auroc``, ``severity_spearman`` (:mod:`ml.ordinal`),
+    ``severity_mae``, ``recall_per_class``, ``per_regime`` (regime -> accuracy), ``n_test``
+    and ``fit_s`` (seconds in that run); model ``ceiling`` is the indicator baseline on the
+    noise-free twin (:mod:`datagen.release.ceiling`);
 ``summary``
-    ``{split set: {model: {metric: {"mean", "std", "values"}}}}``, std with ddof 1;
+    ``{split set: {model: {metric: {"mean", "std", "values"}, "per_regime": {...}}}}``, std
+    with ddof 1;
+``ceiling``
+    the noise-free twin's config and content hashes and times (``None`` without it);
 ``timing_s``
     ``build`` (this call's build), ``indicators``, ``cnn`` and ``forest`` (summed over runs),
-    ``baselines`` (wall time of the whole baseline stage).
+    ``ceiling`` (twin build and fits), ``baselines`` (wall time of the whole baseline stage).
 """
 
 from __future__ import annotations
@@ -42,12 +48,13 @@ from datagen.dataset.reader import open_dataset
 
 SEEDS = (41, 42, 43)
 """Seeds of every model on every split set."""
-MODELS = ("cnn", "indicators", "majority")
-METRICS = ("accuracy", "balanced_accuracy", "macro_f1")
-"""Test metrics in the results table."""
+MODELS = ("cnn", "indicators", "majority", "ceiling")
+"""Models of the results, in table order; ``ceiling`` is :mod:`datagen.release.ceiling`."""
+METRICS = ("accuracy", "balanced_accuracy", "macro_f1", "healthy_auroc", "severity_spearman")
+"""Test metrics in the results table (the last two ``None`` where undefined)."""
 BASELINE_DIR = "baselines"
 CHANNEL = "accel_pinion_y"
-RESULTS_SCHEMA = "gearbox-datagen/release-results/1"
+RESULTS_SCHEMA = "gearbox-datagen/release-results/2"
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -138,7 +145,7 @@ def run_baselines(
     models["indicators"]["features"] = list(features.columns)
     timing = {"indicators": indicators_s, "cnn": cnn_s, "forest": forest_s,
               "baselines": time.perf_counter() - start}
-    return runs, {name: models[name] for name in MODELS}, timing
+    return runs, {name: models[name] for name in MODELS if name in models}, timing
 
 
 def _run_one(root: str, split_set: str, kind: str, seed: int, budget: BaselineBudget,
@@ -158,7 +165,7 @@ def _run_one(root: str, split_set: str, kind: str, seed: int, budget: BaselineBu
         metrics = evaluate(folder, root, split="test", threads=budget.threads,
                            cache_dir=cache_dir)
         seconds = time.perf_counter() - start
-        entry = _entry(split_set, "cnn", seed, metrics, seconds)
+        entry = entry_of(split_set, "cnn", seed, metrics, seconds)
         entry.update(best_epoch=run["best_epoch"], epochs_run=run["epochs_run"])
         described = {"cnn": {"class": run["model"]["class"],
                              "n_parameters": run["model"]["n_parameters"],
@@ -175,21 +182,31 @@ def _run_one(root: str, split_set: str, kind: str, seed: int, budget: BaselineBu
     described = {"indicators": {"classifier": info["baselines"]["indicators"]["classifier"],
                                 "parameters": info["baselines"]["indicators"]["parameters"]},
                  "majority": {"rule": "the most frequent train class (lowest label on a tie)"}}
-    entries = [_entry(split_set, name, seed, results[name]["test"], seconds)
+    entries = [entry_of(split_set, name, seed, results[name]["test"], seconds)
                for name in ("indicators", "majority")]
     return entries, described, seconds
 
 
-def _entry(split_set: str, model: str, seed: int, metrics: dict, seconds: float) -> dict:
+def entry_of(split_set: str, model: str, seed: int, metrics: dict, seconds: float) -> dict:
+    """One ``runs`` entry of ``results.json``: the test metrics of one model, seed, split set."""
     return {"split_set": split_set, "model": model, "seed": seed,
-            **{m: float(metrics[m]) for m in (*METRICS, "severity_mae")},
+            **{m: _number(metrics[m]) for m in (*METRICS, "severity_mae")},
+            "recall_per_class": metrics["recall_per_class"],
+            "per_regime": {name: group["accuracy"]
+                           for name, group in metrics["per_regime"].items()},
             "n_test": int(metrics["n_samples"]), "fit_s": round(seconds, 3)}
+
+
+def _number(value: float | None) -> float | None:
+    return None if value is None else float(value)
 
 
 def summarise(runs: list[dict]) -> dict[str, dict[str, dict[str, dict]]]:
     """``{split set: {model: {metric: {"mean", "std", "values"}}}}`` over the seeds.
 
-    ``std`` is the sample standard deviation (ddof 1), 0 for a single seed.
+    ``std`` is the sample standard deviation (ddof 1), 0 for a single seed; both are over the
+    defined values (a metric ``None`` in every run has mean and std ``None``). Besides the
+    :data:`METRICS`, ``per_regime`` gives ``{regime: mean test accuracy}``.
 
     Examples
     --------
@@ -205,21 +222,35 @@ def summarise(runs: list[dict]) -> dict[str, dict[str, dict[str, dict]]]:
     for split_set, models in summary.items():
         for model, group in models.items():
             models[model] = {}
+            group = sorted(group, key=lambda g: g["seed"])
             for metric in METRICS:
-                values = [g[metric] for g in sorted(group, key=lambda g: g["seed"])]
-                std = float(np.std(values, ddof=1)) if len(values) > 1 else 0.0
-                models[model][metric] = {"mean": round(float(np.mean(values)), 6),
-                                         "std": round(std, 6), "values": values}
+                values = [g.get(metric) for g in group]
+                models[model][metric] = _spread(values)
+            regimes = sorted({r for g in group for r in g.get("per_regime", {})})
+            models[model]["per_regime"] = {
+                r: round(float(np.mean([g["per_regime"][r] for g in group])), 6)
+                for r in regimes}
     return summary
+
+
+def _spread(values: list[float | None]) -> dict[str, object]:
+    defined = [v for v in values if v is not None]
+    if not defined:
+        return {"mean": None, "std": None, "values": values}
+    std = float(np.std(defined, ddof=1)) if len(defined) > 1 else 0.0
+    return {"mean": round(float(np.mean(defined)), 6), "std": round(std, 6), "values": values}
 
 
 def results_document(*, runs: list[dict], models: dict, timing: dict[str, float],
                      budget: BaselineBudget, jobs: int, version: str, config_hash: str,
-                     content_hash: str, split_sets: tuple[str, ...]) -> dict:
+                     content_hash: str, split_sets: tuple[str, ...],
+                     ceiling: dict | None = None) -> dict:
     """The ``results.json`` document (see the module docstring)."""
     import sklearn
     import torch
 
+    ordered = sorted(runs, key=lambda r: (split_sets.index(r["split_set"]),
+                                          MODELS.index(r["model"]), r["seed"]))
     return {
         "schema": RESULTS_SCHEMA,
         "version": version,
@@ -231,8 +262,9 @@ def results_document(*, runs: list[dict], models: dict, timing: dict[str, float]
         "metrics": list(METRICS),
         "budget": asdict(budget) | {"seeds": list(budget.seeds)},
         "models": models,
-        "runs": runs,
-        "summary": summarise(runs),
+        "runs": ordered,
+        "summary": summarise(ordered),
+        "ceiling": ceiling,
         "timing_s": {key: round(value, 3) for key, value in timing.items()},
         "environment": {"cpus": _cpus(), "jobs": jobs, "python": platform.python_version(),
                         "numpy": np.__version__, "torch": torch.__version__,

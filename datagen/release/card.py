@@ -28,10 +28,11 @@ from datagen.dataset.scenario import CHANNEL_UNITS
 from datagen.dataset.splits import SplitSet
 
 METRIC_NAMES = {"accuracy": "accuracy", "balanced_accuracy": "balanced accuracy",
-                "macro_f1": "macro-F1"}
+                "macro_f1": "macro-F1", "healthy_auroc": "AUROC healthy/cracked",
+                "severity_spearman": "Spearman severity"}
 
-MODEL_NAMES = {"cnn": "spectrogram CNN", "indicators": "indicators + random forest",
-               "majority": "majority class"}
+MODEL_NAMES = {"cnn": "spectrogram CNN", "indicators": "indicators",
+               "majority": "majority class", "ceiling": "noise-free ceiling (indicators)"}
 
 COLUMN_DOCS = (
     ("sample_id", "int64", "", "unique record id: specimen_id x samples_per_specimen + j"),
@@ -340,13 +341,23 @@ def _results_section(results: dict | None) -> str:
         "validation loss), a random forest on condition indicators (RMS, kurtosis, crest "
         "factor, FM0, FM4, NA4, sideband energy after angular resampling on the exact speed), "
         "and the majority class of train. Each fits on `train`, selects on `validation` only, "
-        "and is scored once on `test`.\n\n"
+        "and is scored once on `test`. The noise-free ceiling is the indicator model fitted "
+        "and scored on the noise-free twin of the data (the same specimens, conditions and "
+        "seeds, background noise off; rebuilt by the release, config hash "
+        f"`{(results.get('ceiling') or {}).get('config_hash', 'n/a')[:16]}`): what the "
+        "pipeline reads with a perfect sensor, so what the noise costs and what the physics "
+        "itself hides. AUROC healthy/cracked ranks healthy against cracked records by the "
+        "predicted probability of a crack; Spearman severity correlates the predicted "
+        "severity (expected class index) with the true crack ratio.\n\n"
         + results_table(results) + "\n\n"
+        "Test accuracy per operating regime (mean over the seeds):\n\n"
+        + regime_table(results) + "\n\n"
         f"Wall time on {results['environment']['cpus']} CPU cores: build "
         f"{timing['build']:.0f} s, baselines {timing['baselines']:.0f} s in "
         f"{results['environment']['jobs']} worker processes (indicators "
         f"{timing['indicators']:.0f} s; summed over the runs, CNN {timing['cnn']:.0f} s and "
-        f"forest with majority {timing['forest']:.0f} s). Every run's folder is under "
+        f"forest with majority {timing['forest']:.0f} s; noise-free twin and ceiling "
+        f"{timing.get('ceiling', 0.0):.0f} s). Every run's folder is under "
         "`baselines/<split set>/` (`cnn-seed41/`: weights, normalisation, history, metrics; "
         "`forest-seed41/`: the forest's and the majority class's metrics).")
 
@@ -358,10 +369,34 @@ def results_table(results: dict) -> str:
              "|---|---|" + "---|" * len(metrics)]
     for split_set, models in results["summary"].items():
         for model, scores in models.items():
-            cells = [f"{scores[m]['mean']:.3f} ± {scores[m]['std']:.3f}" for m in metrics]
+            cells = [_mean_std(scores[m]) for m in metrics]
             lines.append(f"| {split_set} | {MODEL_NAMES.get(model, model)} | "
                          + " | ".join(cells) + " |")
     return "\n".join(lines)
+
+
+def regime_table(results: dict) -> str:
+    """Markdown table of the mean test accuracy per operating regime: split set x model.
+
+    A cell is empty where the split set's test side holds no record of that regime.
+    """
+    regimes = sorted({r for models in results["summary"].values() for scores in models.values()
+                      for r in scores.get("per_regime", {})})
+    if not regimes:
+        return ""
+    lines = ["| split set | model | " + " | ".join(regimes) + " |",
+             "|---|---|" + "---|" * len(regimes)]
+    for split_set, models in results["summary"].items():
+        for model, scores in models.items():
+            per = scores.get("per_regime", {})
+            cells = [f"{per[r]:.3f}" if r in per else "" for r in regimes]
+            lines.append(f"| {split_set} | {MODEL_NAMES.get(model, model)} | "
+                         + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def _mean_std(score: dict) -> str:
+    return "n/a" if score["mean"] is None else f"{score['mean']:.3f} ± {score['std']:.3f}"
 
 
 def _acquisition(config: Config) -> str:

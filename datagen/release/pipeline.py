@@ -4,8 +4,9 @@
 
 1. build (or resume) the data with :func:`datagen.dataset.build.build`;
 2. write the split sets of :mod:`datagen.dataset.splits` to ``DIR/splits/<name>.json``;
-3. unless ``skip_baselines``, run the CNN, indicator-forest and majority baselines on every
-   split set with every seed (:mod:`datagen.release.baselines`) and write ``DIR/results.json``;
+3. unless ``skip_baselines``, run the CNN, indicator and majority baselines on every split set
+   with every seed (:mod:`datagen.release.baselines`), build the noise-free twin and score the
+   indicator baseline on it (:mod:`datagen.release.ceiling`), and write ``DIR/results.json``;
 4. rewrite ``manifest.json`` with the release ``version``, the content hash and, under
    ``files``, the split files, ``results.json`` and ``config.toml`` with their checksums, so
    ``datagen verify`` covers them;
@@ -40,11 +41,13 @@ from datagen.dataset.config import Config, config_hash
 from datagen.errors import ParameterError
 from datagen.release.baselines import (
     BASELINE_DIR,
+    CHANNEL,
     BaselineBudget,
     results_document,
     run_baselines,
 )
 from datagen.dataset.files import atomic_write_text
+from datagen.release.ceiling import run_ceiling
 from datagen.dataset.hashing import content_hash
 from datagen.dataset.manifest import (
     FILES_KEY,
@@ -173,9 +176,9 @@ def release(
     results, baselines_s = None, 0.0
     _remove_results(root)
     if not skip_baselines:
-        results = _baselines(root, split_sets, budget=budget, jobs=jobs, cache_dir=cache_dir,
-                             version=version, config_hash=digest, content_hash=data_hash,
-                             build_s=build_s, log=log)
+        results = _baselines(root, config, split_sets, budget=budget, jobs=jobs,
+                             cache_dir=cache_dir, version=version, config_hash=digest,
+                             content_hash=data_hash, build_s=build_s, log=log)
         baselines_s = results["timing_s"]["baselines"]
         text = json.dumps(results, indent=2, sort_keys=True, allow_nan=False)
         atomic_write_text(root / RESULTS_NAME, text + "\n")
@@ -201,18 +204,27 @@ def _remove_results(root: Path) -> None:
         shutil.rmtree(runs)
 
 
-def _baselines(root: Path, split_sets: dict[str, SplitSet], *, budget: BaselineBudget,
-               jobs: int, cache_dir, version: str, config_hash: str, content_hash: str,
-               build_s: float, log) -> dict:
+def _baselines(root: Path, config: Config, split_sets: dict[str, SplitSet], *,
+               budget: BaselineBudget, jobs: int, cache_dir, version: str, config_hash: str,
+               content_hash: str, build_s: float, log) -> dict:
     names = tuple(split_sets)
+    start = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="datagen-release-cache-") as scratch:
         cache = Path(cache_dir) if cache_dir is not None else Path(scratch)
         runs, models, timing = run_baselines(root, names, budget=budget, jobs=jobs,
                                              cache_dir=cache, log=log)
+        twin = Path(scratch) / "noise-free-twin"
+        ceiling_runs, ceiling = run_ceiling(config, split_sets, folder=twin, seeds=budget.seeds,
+                                            channel=CHANNEL, jobs=jobs, log=log)
+    runs += ceiling_runs
+    models["ceiling"] = {"pipeline": "the indicators model, fitted and scored on the "
+                                     "noise-free twin", "classifier": ceiling["classifier"]}
+    timing["ceiling"] = ceiling["build_s"] + ceiling["fit_s"]
+    timing["baselines"] = time.perf_counter() - start
     log(f"baselines: {len(runs)} test scores in {timing['baselines']:.1f} s")
     return results_document(runs=runs, models=models, timing={"build": build_s, **timing},
                             budget=budget, jobs=jobs, version=version, config_hash=config_hash,
-                            content_hash=content_hash, split_sets=names)
+                            content_hash=content_hash, split_sets=names, ceiling=ceiling)
 
 
 def _write_release_manifest(root: Path, manifest, *, version: str, content_hash: str

@@ -88,16 +88,26 @@ def test_results_json_has_every_run_and_a_summary_over_the_seeds(released):
     assert {(r["split_set"], r["model"], r["seed"]) for r in runs} == {
         (s, m, seed) for s in SPLIT_SETS for m in MODELS for seed in SEEDS}
     for run in runs:
-        assert all(0.0 <= run[m] <= 1.0 for m in METRICS) and run["n_test"] > 0
+        low = {"severity_spearman": -1.0}
+        assert all(run[m] is None or low.get(m, 0.0) <= run[m] <= 1.0 for m in METRICS)
+        assert run["accuracy"] is not None and run["n_test"] > 0
+        assert sum(run["per_regime"].values()) > 0 or run["accuracy"] == 0.0
     for split_set, models in results["summary"].items():
         for model, scores in models.items():
             for metric in METRICS:
                 values = [r[metric] for r in runs if r["split_set"] == split_set
-                          and r["model"] == model]
+                          and r["model"] == model and r[metric] is not None]
+                if not values:
+                    assert scores[metric]["mean"] is None
+                    continue
                 assert scores[metric]["mean"] == pytest.approx(np.mean(values), abs=1e-6)
-                assert scores[metric]["std"] == pytest.approx(np.std(values, ddof=1), abs=1e-6)
+                std = np.std(values, ddof=1) if len(values) > 1 else 0.0
+                assert scores[metric]["std"] == pytest.approx(std, abs=1e-6)
     assert results["summary"]["iid"]["majority"]["accuracy"]["std"] == 0.0
-    assert set(results["timing_s"]) == {"build", "indicators", "cnn", "forest", "baselines"}
+    # the majority class predicts one class: it cannot rank healthy against cracked
+    assert results["summary"]["iid"]["majority"]["healthy_auroc"]["mean"] == 0.5
+    assert set(results["timing_s"]) == {"build", "indicators", "cnn", "forest", "ceiling",
+                                        "baselines"}
     assert results["models"]["cnn"]["hyperparameters"]["epochs"] == 1
     assert (released / "baselines" / "cross_snr" / "cnn-seed42" / "model.pt").is_file()
 

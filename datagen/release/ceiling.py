@@ -1,0 +1,91 @@
+"""The noise-free ceiling of a release: its data without background noise, and the indicators on it.
+
+A low test score can mean a weak method or data that hold little about the crack. The ceiling
+tells them apart: :func:`noise_free_twin` is the release config with ``[noise] enabled =
+false`` (in every regime too), so the same specimens, conditions and seeds are simulated and
+recorded through the same chain, and only the background noise and tones are missing (the
+sample draws do not depend on the noise switch, see :mod:`datagen.dataset.scenario`). The
+release builds the whole twin (a superset of every split set's test side, at the cost of one
+more build), writes the release's split sets into it, and runs the indicator baseline of
+:mod:`ml.baselines` on every split set and seed exactly as on the release: fitted on the twin's
+``train``, selected on its ``validation``, scored on its ``test``. The result is the
+"noise-free ceiling" row of the results table: what this pipeline reads when the sensor is
+perfect, so what the noise costs and what the physics itself hides.
+
+The twin is scratch data: it is built under the release's cache folder and removed with it; its
+config and content hashes go into ``results.json`` (``ceiling``), so anyone can rebuild it.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+from datagen.dataset.build import build
+from datagen.dataset.config import Config, config_data, config_hash, parse_config
+from datagen.dataset.hashing import content_hash
+from datagen.dataset.reader import open_dataset
+from datagen.dataset.splits import SplitSet, write_split_sets
+
+__all__ = ["CEILING_MODEL", "noise_free_twin", "run_ceiling"]
+
+CEILING_MODEL = "ceiling"
+"""Model name of the ceiling rows in ``results.json``."""
+TWIN_SUFFIX = "-noise-free"
+
+
+def noise_free_twin(config: Config) -> Config:
+    """``config`` with the background noise switched off everywhere, renamed ``<name>-noise-free``.
+
+    Examples
+    --------
+    >>> from datagen.dataset.config import load_config
+    >>> twin = noise_free_twin(load_config())
+    >>> twin.noise.enabled, twin.dataset.name.endswith("-noise-free")
+    (False, True)
+    """
+    data = config_data(config)
+    data["dataset"]["name"] = data["dataset"]["name"] + TWIN_SUFFIX
+    data.setdefault("noise", {})["enabled"] = False
+    for regime in data.get("regimes", []):
+        if "enabled" in regime.get("noise", {}):
+            regime["noise"]["enabled"] = False
+    return parse_config(data)
+
+
+def run_ceiling(config: Config, split_sets: dict[str, SplitSet], *, folder: Path,
+                seeds: tuple[int, ...], channel: str, jobs: int, log) -> tuple[list[dict], dict]:
+    """Build the noise-free twin into ``folder`` and score the indicator baseline on it.
+
+    Returns the run entries (model :data:`CEILING_MODEL`, one per split set and seed, with the
+    metrics of the indicator baseline on the twin's ``test``) and the ``ceiling`` block of
+    ``results.json`` (twin config hash, content hash, build and fit seconds).
+    """
+    from ml.baselines import indicator_table
+    from ml.baselines import run_baselines as fit_baselines
+
+    from datagen.release.baselines import entry_of
+
+    twin = noise_free_twin(config)
+    report = build(twin, out=folder, jobs=jobs, overwrite=True)
+    log(f"ceiling: noise-free twin built, {report.samples_built} records, {report.wall_s:.1f} s")
+    write_split_sets(folder, split_sets, samples_per_specimen=config.dataset.samples_per_specimen,
+                     config_hash=config_hash(twin))
+    start = time.perf_counter()
+    features = indicator_table(open_dataset(folder), channel=channel)
+    runs = []
+    for name in split_sets:
+        for seed in seeds:
+            out = folder / "runs" / name / f"seed{seed}"
+            results = fit_baselines(folder, out, channel=channel, split_set=name, seed=seed,
+                                    overwrite=True, progress=False, features=features)
+            runs.append(entry_of(name, CEILING_MODEL, seed, results["indicators"]["test"],
+                                 time.perf_counter() - start))
+            log(f"{name} ceiling seed {seed}: test accuracy {runs[-1]['accuracy']:.3f}")
+    info = json.loads((out / "run.json").read_text(encoding="utf-8"))
+    block = {"config_hash": config_hash(twin), "content_hash": content_hash(folder),
+             "build_s": round(report.wall_s, 3), "fit_s": round(time.perf_counter() - start, 3),
+             "model": "indicators", "classifier": info["baselines"]["indicators"]["classifier"],
+             "noise": "off (noise.enabled = false in every regime); everything else as released"}
+    return runs, block
