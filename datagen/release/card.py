@@ -24,6 +24,7 @@ from datagen.dataset.card import (
 from datagen.dataset.config import SPLITS, Config
 from datagen.dataset.manifest import ManifestEntry
 from datagen.dataset.plan import Plan
+from datagen.dataset.reader import open_dataset
 from datagen.dataset.scenario import CHANNEL_UNITS
 from datagen.dataset.splits import SplitSet
 
@@ -160,7 +161,7 @@ def write_release_card(
         _columns(config),
         _split_section(config, split_sets),
         _results_section(results),
-        _uses_and_limits(),
+        _uses_and_limits(config, _contact_losses(root), rows),
         _versions(config, plan.config_hash, version, content_hash),
         _regenerate(),
     ]
@@ -434,7 +435,20 @@ def _background(config: Config) -> str:
     return colour
 
 
-def _uses_and_limits() -> str:
+def _contact_losses(root) -> int:
+    """Records of the release flagged ``contact_loss``."""
+    metadata = open_dataset(root).metadata
+    return int(metadata["contact_loss"].sum()) if "contact_loss" in metadata else 0
+
+
+def _uses_and_limits(config: Config, contact_losses: int, rows: int) -> str:
+    if config.signal.acquisition == "box_average":
+        sampling = ("* The box-average sampling attenuates 5 kHz by about 10 % and folds mesh "
+                    "harmonics above the Nyquist frequency into the record.\n")
+    else:
+        sampling = (f"* The solver's longest step ({config.signal.max_step_s:g} s) leaves "
+                    "lines off the shaft orders near 1e-4 of the strongest line (1.25e-5 s: "
+                    "2e-6); the band above 0.4 fs is the filter's transition band.\n")
     return (
         "## Intended uses\n\n"
         "Developing and comparing diagnosis methods under controlled, labelled conditions: "
@@ -449,7 +463,8 @@ def _uses_and_limits() -> str:
         "tolerances, not measured on real gears.\n"
         "* The mesh is linear: where the teeth would separate (`contact_loss`), the record is "
         "flagged, not simulated with separation; filter on `contact_loss` or keep the loads "
-        "high enough for the grades. Expect a method to do worse on "
+        f"high enough for the grades. This release has {contact_losses} such records of "
+        f"{rows} ({100.0 * contact_losses / max(rows, 1):.1f} %). Expect a method to do worse on "
         "test-rig or field data than here: the gap between this simulation and real gearboxes "
         "has not been measured, and no result here stands in for one on real data.\n"
         "* One fault type (a straight root crack through the whole face of one pinion tooth, up "
@@ -457,8 +472,7 @@ def _uses_and_limits() -> str:
         "cracks.\n"
         "* Gaussian background noise, white or 1/f^alpha, and steady tones; no impulsive "
         "noise, sensor drift or clipping.\n"
-        "* The anti-aliasing box filter attenuates 5 kHz by about 10 % and leaves folded mesh "
-        "harmonics near 1e-3 of the strongest lines.\n"
+        + sampling +
         "* The vibratory rotation (about 1e-4 rad) is neglected when indexing stiffness by "
         "angle.\n"
         "* Each specimen runs in one regime, so a specimen's records do not span the regimes.")

@@ -13,6 +13,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 MINI = ROOT / "configs" / "benchmark-v1-mini.toml"
 V1 = ROOT / "configs" / "benchmark-v1.toml"
+V2 = ROOT / "configs" / "benchmark-v2.toml"
 
 
 @pytest.fixture(scope="session")

@@ -20,7 +20,7 @@ from datagen.dataset.reader import open_dataset
 from datagen.dataset.shards import read_shard
 from datagen.dataset.splits import SPLIT_SETS, read_split_set, specimen_list_sha256
 
-from .conftest import MINI, V1
+from .conftest import MINI, V1, V2
 
 
 def _front(root):
@@ -155,6 +155,20 @@ def test_bad_version_and_layout_fail_before_anything_is_written(tmp_path, capsys
     assert "output.shard_size: must be a divisor of dataset.samples_per_specimen = 4" in (
         capsys.readouterr().err)
     assert not out.exists()
+
+
+def test_v2_is_v1_plus_the_realistic_chain_and_the_load_that_keeps_contact():
+    from datagen.dataset.config import differing_keys, load_config
+
+    v1, v2 = load_config(V1), load_config(V2)
+    check_layout(v2)
+    assert differing_keys(v1, v2) == ["dataset.name", "noise.color_alpha", "noise.tones",
+                                      "operating.load_nm", "specimen.accuracy_grade"]
+    assert v2.signal.acquisition == "anti_aliased"
+    assert sorted(v2.specimen.accuracy_grade.support) == [3, 4, 5]
+    assert v2.noise.color_alpha.support[0] > 0.0 and v2.noise.tones
+    # ten times v1's load: below it the ISO-graded pairs lose contact (see the config)
+    assert min(v2.operating.load_nm.support) >= 10 * min(v1.operating.load_nm.support)
 
 
 def test_the_v1_config_is_the_benchmark_the_issue_asks_for():
