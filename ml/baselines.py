@@ -2,15 +2,19 @@
 
 Both fit on the ``train`` split and report on ``validation`` and ``test`` through
 :mod:`ml.metrics`, so their metrics files have the CNN's format. The indicator baseline
-computes :func:`datagen.analysis.indicators.condition_indicators` of every record (RMS, kurtosis and crest
-factor of the raw signal; RMS, kurtosis, FM0, FM4, NA4 and the mesh sideband energy ratio of
-its time-synchronous average) after angular resampling on the exact shaft angle, which is
-``2 pi`` times the trapezoidal running integral of the ``speed_hz`` channel, and feeds them to
-a scikit-learn random forest. A baseline run folder holds::
+computes :func:`datagen.analysis.indicators.condition_indicators` of every record after
+angular resampling on the exact shaft angle (``2 pi`` times the trapezoidal running integral of
+the ``speed_hz`` channel): raw-signal statistics, and the gear indicators of the
+time-synchronous average with every mesh harmonic in the order bandwidth taken as meshing (FM0,
+FM4, M6A, M8A, NA4, NB4, energy ratio, sideband level factor and energy ratio, per-tooth
+residual energy, noise floors from the spread between revolutions), plus the mean speed and its
+fluctuation read off the speed channel. A classifier from a small fixed grid of scikit-learn
+histogram gradient boosting and random forests (:data:`CANDIDATES`) is fitted on ``train`` and
+the one of highest ``validation`` accuracy kept. A baseline run folder holds::
 
     RUN/run.json                                  dataset hash, split set, settings, versions
-    RUN/majority/metrics-<split>.json, confusion-<split>.png
-    RUN/indicators/metrics-<split>.json, confusion-<split>.png
+    RUN/majority/metrics-<split>.json, confusion-<split>.png, probabilities-<split>.npy
+    RUN/indicators/metrics-<split>.json, confusion-<split>.png, probabilities-<split>.npy
 """
 
 from __future__ import annotations
@@ -24,7 +28,7 @@ import numpy as np
 import pandas as pd
 import sklearn
 from scipy.integrate import cumulative_trapezoid
-from sklearn.ensemble import RandomForestClassifier
+from sklearn.ensemble import HistGradientBoostingClassifier, RandomForestClassifier
 from tqdm import tqdm
 
 import datagen
@@ -36,11 +40,24 @@ from ml.data import SPEED_CHANNEL, dataset_hash, split_assignment, split_rows
 from ml.metrics import compute_metrics, write_metrics
 from ml.train import check_run_folder, clear_run_folder, write_json
 
-__all__ = ["BASELINES", "EVALUATION_SPLITS", "indicator_table", "run_baselines"]
+__all__ = ["BASELINES", "CANDIDATES", "EVALUATION_SPLITS", "indicator_table", "run_baselines"]
 
 BASELINES = ("majority", "indicators")
 EVALUATION_SPLITS = ("validation", "test")
-_FOREST = {"n_estimators": 300, "min_samples_leaf": 1, "n_jobs": 1}
+_CLASSIFIERS = {"sklearn.ensemble.HistGradientBoostingClassifier": HistGradientBoostingClassifier,
+                "sklearn.ensemble.RandomForestClassifier": RandomForestClassifier}
+CANDIDATES: tuple[tuple[str, dict[str, object]], ...] = (
+    *(("sklearn.ensemble.HistGradientBoostingClassifier",
+       {"learning_rate": rate, "max_leaf_nodes": leaves, "max_iter": 300,
+        "l2_regularization": 1.0})
+      for rate in (0.05, 0.1) for leaves in (15, 31)),
+    *(("sklearn.ensemble.RandomForestClassifier",
+       {"n_estimators": 300, "min_samples_leaf": leaf, "max_features": share, "n_jobs": 1})
+      for leaf in (1, 5) for share in ("sqrt", 0.5)),
+)
+"""The indicator classifiers tried, ``(class, parameters)``; the one of best validation accuracy
+is kept (the first on a tie, and the first when there is no validation split). Each is seeded
+with the run's ``seed`` and uses one core."""
 
 
 def run_baselines(
@@ -67,7 +84,7 @@ def run_baselines(
     split_set : str, optional
         A split set in ``data/splits/`` instead of the ``split`` column.
     seed : int
-        ``random_state`` of the random forest (>= 0).
+        ``random_state`` of every candidate classifier (>= 0).
     overwrite : bool
         Replace a run already in ``out``.
     progress : bool
@@ -80,7 +97,10 @@ def run_baselines(
     -------
     dict
         ``{baseline: {split: metrics}}`` for :data:`BASELINES` and the present
-        :data:`EVALUATION_SPLITS`.
+        :data:`EVALUATION_SPLITS`. Each entry also holds ``probabilities``, the class
+        probabilities of the split's rows (shape ``(n_rows, n_classes)``, rows in
+        :func:`~ml.data.split_rows` order), which the run folder keeps as
+        ``probabilities-<split>.npy``; they are not part of the metrics file.
     """
     out, data = Path(out), Path(data)
     require_int("seed", seed, 0)
@@ -103,12 +123,16 @@ def run_baselines(
     labels = dataset.metadata["label"].to_numpy()
     class_names = list(dataset.file_metadata["class_names"])
 
-    forest = RandomForestClassifier(**_FOREST, random_state=seed)
-    forest.fit(features.iloc[train_rows].to_numpy(), labels[train_rows])
+    validation_rows = (split_rows(dataset.metadata, assignment, "validation")
+                       if "validation" in assignment else None)
+    classifier, chosen, tried = _select_classifier(features.to_numpy(), labels, train_rows,
+                                                   validation_rows, seed=seed)
     # the most frequent training class; the lowest label on a tie
     majority = int(np.bincount(labels[train_rows], minlength=len(class_names)).argmax())
-    predictors = {"majority": lambda rows: np.full(len(rows), majority),
-                  "indicators": lambda rows: forest.predict(features.iloc[rows].to_numpy())}
+    one_hot = np.eye(len(class_names))[majority]
+    probability = {"majority": lambda rows: np.tile(one_hot, (len(rows), 1)),
+                   "indicators": lambda rows: _class_probabilities(
+                       classifier, features.iloc[rows].to_numpy(), len(class_names))}
 
     clear_run_folder(out)
     results = {}
@@ -116,13 +140,15 @@ def run_baselines(
         results[name] = {}
         for split in splits:
             rows = split_rows(dataset.metadata, assignment, split)
-            metrics = compute_metrics(labels[rows], predictors[name](rows),
+            probabilities = probability[name](rows)
+            metrics = compute_metrics(labels[rows], probabilities.argmax(axis=1),
                                       class_names=class_names,
                                       metadata=dataset.metadata.iloc[rows])
             document = {"model": name, "dataset_hash": data_hash, "split_set": split_set,
                         **metrics}
             write_metrics(out / name, split, document)
-            results[name][split] = {"split": split, **document}
+            np.save(out / name / f"probabilities-{split}.npy", probabilities)
+            results[name][split] = {"split": split, **document, "probabilities": probabilities}
     write_json(out / "run.json", {
         "kind": "baseline",
         "dataset_hash": data_hash,
@@ -135,8 +161,9 @@ def run_baselines(
         "channel": channel,
         "baselines": {"majority": {"class": majority},
                       "indicators": {"features": list(features.columns),
-                                     "classifier": "sklearn.ensemble.RandomForestClassifier",
-                                     "parameters": _FOREST}},
+                                     "classifier": chosen[0], "parameters": chosen[1],
+                                     "selection": "highest validation accuracy",
+                                     "candidates": tried}},
         "seed": seed,
         "versions": _versions(dataset.file_metadata),
     })
@@ -144,11 +171,14 @@ def run_baselines(
 
 
 def indicator_table(dataset: Dataset, *, channel: str, progress: bool = False) -> pd.DataFrame:
-    """Condition indicators of every row of ``dataset.metadata`` (same order), one column each.
+    """Condition indicators and operating condition of every row of ``dataset.metadata``.
 
-    The shaft angle of each record is ``2 pi * cumulative_trapezoid(speed_hz, dx=1/fs)``, in
-    float64;
-    ``mesh_order`` (the pinion tooth count) and ``fs_hz`` come from the file metadata.
+    One row per metadata row, same order, one column per feature: the
+    :func:`~datagen.analysis.indicators.condition_indicators` of ``channel`` and what a user
+    reads off the speed channel, ``speed_mean_hz`` and ``speed_fluctuation`` (its standard
+    deviation over its mean). No label or crack column enters. The shaft angle of each record
+    is ``2 pi * cumulative_trapezoid(speed_hz, dx=1/fs)``, in float64; ``mesh_order`` (the
+    pinion tooth count) and ``fs_hz`` come from the file metadata.
     """
     fs_hz = float(dataset.file_metadata["fs_hz"])
     mesh_order = int(dataset.file_metadata["mesh_order"])
@@ -157,14 +187,49 @@ def indicator_table(dataset: Dataset, *, channel: str, progress: bool = False) -
                disable=not progress)
     for entry in dataset.manifest.shards:
         signals = read_shard(dataset.root / entry.path, channels=(channel, SPEED_CHANNEL)).signals
-        speed_hz = signals[SPEED_CHANNEL].astype(np.float64)  # float32 sums drift in angle
-        angles = 2.0 * math.pi * cumulative_trapezoid(speed_hz, dx=1.0 / fs_hz, axis=1,
+        speeds = signals[SPEED_CHANNEL].astype(np.float64)  # float32 sums drift in angle
+        angles = 2.0 * math.pi * cumulative_trapezoid(speeds, dx=1.0 / fs_hz, axis=1,
                                                        initial=0.0)
-        for x, angle in zip(signals[channel], angles):
-            rows.append(condition_indicators(x, fs_hz, angle, mesh_order=mesh_order))
+        for x, angle, speed in zip(signals[channel], angles, speeds):
+            row = condition_indicators(x, fs_hz, angle, mesh_order=mesh_order)
+            mean_speed = float(speed.mean())
+            row.update(speed_mean_hz=mean_speed, speed_fluctuation=float(speed.std()) / mean_speed)
+            rows.append(row)
             bar.update()
     bar.close()
     return pd.DataFrame(rows)
+
+
+def _select_classifier(
+    x: np.ndarray, labels: np.ndarray, train_rows: np.ndarray,
+    validation_rows: np.ndarray | None, *, seed: int,
+) -> tuple[object, tuple[str, dict[str, object]], list[dict[str, object]]]:
+    """Fit every :data:`CANDIDATES` entry on ``train``; keep the best on ``validation``.
+
+    Returns the fitted classifier, its ``(class, parameters)`` and, per candidate, its class,
+    parameters and validation accuracy (``None`` without a validation split, when only the
+    first candidate is fitted).
+    """
+    candidates = CANDIDATES if validation_rows is not None and validation_rows.size else \
+        CANDIDATES[:1]
+    best, tried = None, []
+    for name, parameters in candidates:
+        model = _CLASSIFIERS[name](**parameters, random_state=seed)
+        model.fit(x[train_rows], labels[train_rows])
+        accuracy = (None if len(candidates) == 1 else
+                    float(np.mean(model.predict(x[validation_rows]) == labels[validation_rows])))
+        tried.append({"classifier": name, "parameters": parameters,
+                      "validation_accuracy": accuracy})
+        if best is None or (accuracy is not None and accuracy > best[0]):
+            best = (accuracy, model, (name, parameters))
+    return best[1], best[2], tried
+
+
+def _class_probabilities(model, x: np.ndarray, n_classes: int) -> np.ndarray:
+    """``model.predict_proba(x)`` spread onto all ``n_classes`` columns (absent classes 0)."""
+    probabilities = np.zeros((len(x), n_classes))
+    probabilities[:, model.classes_.astype(int)] = model.predict_proba(x)
+    return probabilities
 
 
 def _versions(file_metadata: dict[str, object]) -> dict[str, object]:

@@ -11,7 +11,7 @@ import pytest
 from datagen.analysis.indicators import condition_indicators
 from datagen.errors import ParameterError
 from datagen.dataset.reader import open_dataset
-from ml.baselines import indicator_table, run_baselines
+from ml.baselines import CANDIDATES, indicator_table, run_baselines
 from ml.evaluate import evaluate
 from tests.ml.conftest import FS_HZ, MESH_ORDER, make_dataset
 
@@ -32,7 +32,9 @@ def test_majority_scores_the_majority_class_share(baseline_run, dataset):
     assert written["accuracy"] == np.mean(test_labels == majority) == 0.5
     assert [row[majority] for row in written["confusion_matrix"]] == np.bincount(
         test_labels).tolist()
+    probabilities = results["majority"]["test"].pop("probabilities")
     assert results["majority"]["test"] == written
+    assert (probabilities.argmax(axis=1) == majority).all()
 
 
 def test_indicator_forest_beats_the_majority(baseline_run):
@@ -40,6 +42,28 @@ def test_indicator_forest_beats_the_majority(baseline_run):
     for split in ("validation", "test"):
         assert results["indicators"][split]["accuracy"] > results["majority"][split]["accuracy"]
     assert results["indicators"]["test"]["accuracy"] >= 0.9
+
+
+def test_indicator_classifier_is_chosen_on_validation_and_gives_probabilities(baseline_run,
+                                                                               dataset):
+    out, results = baseline_run
+    info = json.loads((out / "run.json").read_text())["baselines"]["indicators"]
+    tried = info["candidates"]
+    assert [[c["classifier"], c["parameters"]] for c in tried] == [list(c) for c in CANDIDATES]
+    best = max(c["validation_accuracy"] for c in tried)
+    chosen = next(c for c in tried if c["validation_accuracy"] == best)
+    assert (info["classifier"], info["parameters"]) == (chosen["classifier"],
+                                                        chosen["parameters"])
+    assert results["indicators"]["validation"]["accuracy"] == pytest.approx(best)
+    for split in ("validation", "test"):
+        probabilities = results["indicators"][split]["probabilities"]
+        confusion = np.array(results["indicators"][split]["confusion_matrix"])
+        assert probabilities.shape == (confusion.sum(), len(confusion))
+        np.testing.assert_allclose(probabilities.sum(axis=1), 1.0)
+        predicted = np.bincount(probabilities.argmax(axis=1), minlength=len(confusion))
+        assert predicted.tolist() == confusion.sum(axis=0).tolist()
+        np.testing.assert_array_equal(
+            np.load(out / "indicators" / f"probabilities-{split}.npy"), probabilities)
 
 
 def test_baseline_metrics_have_the_cnn_format(baseline_run, trained_run, dataset, tmp_path):
@@ -61,8 +85,11 @@ def test_indicators_use_the_exact_speed_trace(dataset):
     x, speed = data.signals("accel_pinion_y")[0], data.signals("speed_hz")[0].astype(float)
     angle = 2 * np.pi * np.concatenate([[0.0], np.cumsum((speed[1:] + speed[:-1]) / 2 / FS_HZ)])
     expected = condition_indicators(x, FS_HZ, angle, mesh_order=MESH_ORDER)
+    expected.update(speed_mean_hz=speed.mean(), speed_fluctuation=speed.std() / speed.mean())
     assert table.iloc[0].to_dict() == pytest.approx(expected, rel=1e-9)
     assert "na4" in table and "sideband_energy_ratio" in table
+    # no label or crack column leaks into the features
+    assert not set(table.columns) & set(data.metadata.columns)
 
 
 def test_missing_speed_channel_and_existing_run_are_refused(baseline_run, tmp_path):

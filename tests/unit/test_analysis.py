@@ -175,7 +175,11 @@ def test_fm4_of_mesh_harmonics_plus_gaussian_noise_is_near_three(record, seed: i
     ci = condition_indicators(x, FS_HZ, angle, mesh_order=MESH_ORDER,
                               samples_per_rev=1024)
     assert ci["fm4"] == pytest.approx(3.0, abs=0.5)
-    assert ci["na4"] == pytest.approx(3.0, abs=0.5)
+    assert ci["residual_kurtosis"] == pytest.approx(3.0, abs=0.5)
+    # NA4 over the noise variance from the spread between revolutions: a ratio of two variance
+    # estimates of about 1000 degrees of freedom each, squared, so about +-20 % about 3
+    assert ci["na4"] == pytest.approx(3.0, abs=1.0)
+    assert ci["residual_noise_floor"] == pytest.approx(1.0, abs=0.15)
 
 
 def test_sideband_energy_ratio_grows_with_shaft_order_modulation(record) -> None:
@@ -211,9 +215,14 @@ def test_fm0_is_peak_to_peak_over_mesh_amplitudes() -> None:
 def test_condition_indicator_keys_and_default_grid(record) -> None:
     _, angle = record
     ci = condition_indicators(mesh_signal(angle), FS_HZ, angle, mesh_order=MESH_ORDER)
-    assert set(ci) == {"rms", "kurtosis", "crest_factor", "tsa_rms", "tsa_kurtosis", "fm0",
-                       "fm4", "na4", "sideband_energy_ratio"}
+    assert {"rms", "kurtosis", "crest_factor", "tsa_rms", "tsa_kurtosis", "fm0", "fm4", "na4",
+            "nb4", "m6a", "m8a", "energy_ratio", "sideband_level_factor",
+            "sideband_energy_ratio", "tooth_energy_peak", "noise_floor",
+            "residual_noise_floor"} <= set(ci)
     assert all(isinstance(value, float) for value in ci.values())
+    # 2000 raw samples per revolution on average; the speed peaks at 10.5 Hz
+    assert ci["max_order"] == math.floor(0.4 * FS_HZ / (SHAFT_HZ * 1.05))
+    assert ci["n_revs"] == 20.0
 
 
 # ------------------------------------------------------------------------ bad inputs
