@@ -194,8 +194,7 @@ def m6a(tsa: np.ndarray, *, mesh_order: int, max_order: int | None = None) -> fl
     .. [7] P. D. Samuel, D. J. Pines, "A review of vibration-based techniques for helicopter
        transmission diagnostics", J. Sound Vib. 282 (2005) 475-508.
     """
-    return _moment_ratio(difference_signal(_as_tsa(tsa), mesh_order=mesh_order,
-                                           max_order=max_order), 6, None)
+    return _difference_moment(tsa, 6, mesh_order=mesh_order, max_order=max_order)
 
 
 def m8a(tsa: np.ndarray, *, mesh_order: int, max_order: int | None = None) -> float:
@@ -210,8 +209,7 @@ def m8a(tsa: np.ndarray, *, mesh_order: int, max_order: int | None = None) -> fl
     .. [7] P. D. Samuel, D. J. Pines, "A review of vibration-based techniques for helicopter
        transmission diagnostics", J. Sound Vib. 282 (2005) 475-508.
     """
-    return _moment_ratio(difference_signal(_as_tsa(tsa), mesh_order=mesh_order,
-                                           max_order=max_order), 8, None)
+    return _difference_moment(tsa, 8, mesh_order=mesh_order, max_order=max_order)
 
 
 def na4(tsa: np.ndarray, *, mesh_order: int, max_order: int | None = None,
@@ -504,6 +502,13 @@ def _as_tsa(tsa: object) -> np.ndarray:
     if signal.ndim != 1:
         raise ParameterError("tsa", f"array of shape {signal.shape}", "a 1-D array (one revolution)")
     return signal
+
+
+def _difference_moment(tsa: np.ndarray, order: int, *, mesh_order: int,
+                       max_order: int | None) -> float:
+    """Normalised moment of the given order of the difference signal of a TSA."""
+    difference = difference_signal(_as_tsa(tsa), mesh_order=mesh_order, max_order=max_order)
+    return _moment_ratio(difference, order, None)
 
 
 def _moment_ratio(x: np.ndarray, order: int, reference_variance: float | None) -> float:
