@@ -143,7 +143,8 @@ def run_baselines(
             probabilities = probability[name](rows)
             metrics = compute_metrics(labels[rows], probabilities.argmax(axis=1),
                                       class_names=class_names,
-                                      metadata=dataset.metadata.iloc[rows])
+                                      metadata=dataset.metadata.iloc[rows],
+                                      probabilities=probabilities)
             document = {"model": name, "dataset_hash": data_hash, "split_set": split_set,
                         **metrics}
             write_metrics(out / name, split, document)

@@ -1,10 +1,11 @@
-"""The baselines of a release: CNN, indicator forest and majority class on every split set.
+"""The baselines of a release: CNN, indicators and majority class on every split set.
 
 For every split set and every seed (41, 42 and 43 by default) the release trains the
 spectrogram CNN (:func:`ml.train.train`, a fixed epoch budget, the epoch of lowest validation
 loss kept) and scores it once on ``test`` (:func:`ml.evaluate.evaluate`), and fits the random
-forest on condition indicators and the majority class (:func:`ml.baselines.run_baselines`).
-The seed drives the CNN's weights, data order and dropout and the forest's ``random_state``;
+classifier of the gear indicators (gradient boosting or a forest, chosen on validation) and
+the majority class (:func:`ml.baselines.run_baselines`). The seed drives the CNN's weights,
+data order, crops and dropout and the indicator classifiers' ``random_state``;
 the majority class has no randomness, so its spread is 0. The spectrograms are computed once
 into a shared cache and the indicators once per release, not once per run.
 
@@ -178,13 +179,28 @@ def _run_one(root: str, split_set: str, kind: str, seed: int, budget: BaselineBu
     results = fit_baselines(root, folder, channel=CHANNEL, split_set=split_set, seed=seed,
                             overwrite=True, progress=False, features=features)
     seconds = time.perf_counter() - start
-    info = json.loads((folder / "run.json").read_text(encoding="utf-8"))
-    described = {"indicators": {"classifier": info["baselines"]["indicators"]["classifier"],
-                                "parameters": info["baselines"]["indicators"]["parameters"]},
-                 "majority": {"rule": "the most frequent train class (lowest label on a tie)"}}
     entries = [entry_of(split_set, name, seed, results[name]["test"], seconds)
                for name in ("indicators", "majority")]
-    return entries, described, seconds
+    entries[0].update(chosen_classifier(folder))
+    return entries, describe_indicators(), seconds
+
+
+def describe_indicators() -> dict[str, dict]:
+    """The ``models`` entries of the indicator and majority baselines."""
+    from ml.baselines import CANDIDATES
+
+    return {"indicators": {"selection": "per run, the candidate of highest validation accuracy "
+                                        "(the chosen one is in each run's entry)",
+                           "candidates": [{"classifier": c, "parameters": p}
+                                          for c, p in CANDIDATES]},
+            "majority": {"rule": "the most frequent train class (lowest label on a tie)"}}
+
+
+def chosen_classifier(folder: Path) -> dict[str, object]:
+    """``classifier`` and ``parameters`` that the indicator run in ``folder`` chose on validation."""
+    info = json.loads((folder / "run.json").read_text(encoding="utf-8"))["baselines"]
+    return {"classifier": info["indicators"]["classifier"],
+            "parameters": info["indicators"]["parameters"]}
 
 
 def entry_of(split_set: str, model: str, seed: int, metrics: dict, seconds: float) -> dict:

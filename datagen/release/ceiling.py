@@ -18,7 +18,6 @@ config and content hashes go into ``results.json`` (``ceiling``), so anyone can 
 
 from __future__ import annotations
 
-import json
 import time
 from pathlib import Path
 
@@ -62,10 +61,8 @@ def run_ceiling(config: Config, split_sets: dict[str, SplitSet], *, folder: Path
     metrics of the indicator baseline on the twin's ``test``) and the ``ceiling`` block of
     ``results.json`` (twin config hash, content hash, build and fit seconds).
     """
+    from joblib import Parallel, delayed, parallel_config
     from ml.baselines import indicator_table
-    from ml.baselines import run_baselines as fit_baselines
-
-    from datagen.release.baselines import entry_of
 
     twin = noise_free_twin(config)
     report = build(twin, out=folder, jobs=jobs, overwrite=True)
@@ -74,18 +71,29 @@ def run_ceiling(config: Config, split_sets: dict[str, SplitSet], *, folder: Path
                      config_hash=config_hash(twin))
     start = time.perf_counter()
     features = indicator_table(open_dataset(folder), channel=channel)
-    runs = []
-    for name in split_sets:
-        for seed in seeds:
-            out = folder / "runs" / name / f"seed{seed}"
-            results = fit_baselines(folder, out, channel=channel, split_set=name, seed=seed,
-                                    overwrite=True, progress=False, features=features)
-            runs.append(entry_of(name, CEILING_MODEL, seed, results["indicators"]["test"],
-                                 time.perf_counter() - start))
-            log(f"{name} ceiling seed {seed}: test accuracy {runs[-1]['accuracy']:.3f}")
-    info = json.loads((out / "run.json").read_text(encoding="utf-8"))
+    tasks = [(name, seed) for name in split_sets for seed in seeds]
+    with parallel_config(backend="loky", n_jobs=jobs, inner_max_num_threads=1):
+        runs = Parallel()(delayed(_fit_one)(folder, name, seed, channel, features)
+                          for name, seed in tasks)
+    for run in runs:
+        log(f"{run['split_set']} ceiling seed {run['seed']}: test accuracy "
+            f"{run['accuracy']:.3f} ({run['fit_s']:.1f} s)")
     block = {"config_hash": config_hash(twin), "content_hash": content_hash(folder),
              "build_s": round(report.wall_s, 3), "fit_s": round(time.perf_counter() - start, 3),
-             "model": "indicators", "classifier": info["baselines"]["indicators"]["classifier"],
+             "model": "indicators",
              "noise": "off (noise.enabled = false in every regime); everything else as released"}
     return runs, block
+
+
+def _fit_one(folder: Path, split_set: str, seed: int, channel: str, features) -> dict:
+    """The indicator baseline on one split set of the twin with one seed: its run entry."""
+    from ml.baselines import run_baselines as fit_baselines
+
+    from datagen.release.baselines import chosen_classifier, entry_of
+
+    start = time.perf_counter()
+    out = folder / "runs" / split_set / f"seed{seed}"
+    results = fit_baselines(folder, out, channel=channel, split_set=split_set, seed=seed,
+                            overwrite=True, progress=False, features=features)
+    return (entry_of(split_set, CEILING_MODEL, seed, results["indicators"]["test"],
+                     time.perf_counter() - start) | chosen_classifier(out))

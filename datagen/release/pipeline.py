@@ -217,8 +217,8 @@ def _baselines(root: Path, config: Config, split_sets: dict[str, SplitSet], *,
         ceiling_runs, ceiling = run_ceiling(config, split_sets, folder=twin, seeds=budget.seeds,
                                             channel=CHANNEL, jobs=jobs, log=log)
     runs += ceiling_runs
-    models["ceiling"] = {"pipeline": "the indicators model, fitted and scored on the "
-                                     "noise-free twin", "classifier": ceiling["classifier"]}
+    models["ceiling"] = {"pipeline": "the indicators model, fitted, selected and scored on "
+                                     "the noise-free twin"}
     timing["ceiling"] = ceiling["build_s"] + ceiling["fit_s"]
     timing["baselines"] = time.perf_counter() - start
     log(f"baselines: {len(runs)} test scores in {timing['baselines']:.1f} s")
