@@ -21,6 +21,7 @@ import re
 import secrets
 import warnings
 from dataclasses import asdict, dataclass
+from typing import ClassVar
 from pathlib import Path
 
 import numpy as np
@@ -95,6 +96,7 @@ class SpectrogramTransform:
     ((1, 257, 77), 1.0)
     """
 
+    input: ClassVar[str] = "time"
     channel: str = "accel_pinion_y"
     window_s: float = 0.0256
     hop_s: float = 0.0128
@@ -135,6 +137,20 @@ class SpectrogramTransform:
         amplitude = frames.abs() * (2.0 / window.sum())
         return amplitude.clamp_min(self.floor).log()
 
+    @property
+    def channels(self) -> tuple[str]:
+        """Columns read per record."""
+        return (self.channel,)
+
+    @property
+    def input_frames(self) -> None:
+        """Frames per model input: None, the whole record."""
+        return None
+
+    def compute(self, signals: dict[str, np.ndarray], fs_hz: float) -> np.ndarray:
+        """Spectrograms ``(rows, n_freq_bins, n_frames)`` of a batch of records, as float32."""
+        return self(_readonly_tensor(signals[self.channel]), fs_hz).numpy()
+
     def to_dict(self) -> dict[str, object]:
         """The fields as a JSON-ready dict (``SpectrogramTransform(**d)`` rebuilds it)."""
         return asdict(self)
@@ -160,8 +176,10 @@ class Normalization:
         if values.ndim != 3 or len(values) == 0:
             raise ParameterError("log_spectrograms", f"shape {values.shape}",
                                  "a non-empty (n, n_freq_bins, n_frames) array")
-        mean = values.mean(axis=(0, 2), dtype=np.float64)
-        std = np.maximum(values.std(axis=(0, 2), dtype=np.float64), _STD_FLOOR)
+        # order spectrograms pad a row with NaN after its last frame
+        mean_of, std_of = (np.nanmean, np.nanstd) if np.isnan(values).any() else (np.mean, np.std)
+        mean = mean_of(values, axis=(0, 2), dtype=np.float64)
+        std = np.maximum(std_of(values, axis=(0, 2), dtype=np.float64), _STD_FLOOR)
         return cls(mean=mean.astype(np.float32), std=std.astype(np.float32))
 
     def __call__(self, log_spectrograms: np.ndarray) -> np.ndarray:
@@ -182,6 +200,10 @@ class Normalization:
 class SpectrogramDataset(torch.utils.data.Dataset):
     """Normalised spectrograms of one split as a torch ``Dataset`` of ``(input, label)`` pairs.
 
+    Rows may end in NaN frames (order spectrograms of records with fewer revolutions);
+    ``n_frames`` holds each row's number of valid frames and ``input_frames`` the frames of one
+    model input (None: the whole record).
+
     Parameters
     ----------
     inputs : ndarray, shape (n, n_freq_bins, n_frames), float32
@@ -190,12 +212,18 @@ class SpectrogramDataset(torch.utils.data.Dataset):
         Class indices.
     metadata : DataFrame
         The scalar columns of the ``n`` rows, in the same order.
+    input_frames : int, optional
+        Frames per model input; None for the whole record.
     """
 
-    def __init__(self, inputs: np.ndarray, labels: np.ndarray, metadata: pd.DataFrame) -> None:
+    def __init__(self, inputs: np.ndarray, labels: np.ndarray, metadata: pd.DataFrame,
+                 input_frames: int | None = None) -> None:
         self.inputs = torch.from_numpy(np.ascontiguousarray(inputs, dtype=np.float32))
         self.labels = torch.from_numpy(np.array(labels, dtype=np.int64))
         self.metadata = metadata.reset_index(drop=True)
+        self.n_frames = torch.from_numpy(
+            (~np.isnan(inputs[:, 0, :])).sum(axis=1).astype(np.int64))
+        self.input_frames = input_frames
 
     def __len__(self) -> int:
         return len(self.labels)
@@ -215,7 +243,7 @@ class SpectrogramSet:
 
     dataset: Dataset
     dataset_hash: str
-    transform: SpectrogramTransform
+    transform: SpectrogramTransform  # or ml.order_input.OrderSpectrogramTransform
     assignment: np.ndarray
     values: np.ndarray
     cache_hit: bool
@@ -247,7 +275,8 @@ class SpectrogramSet:
         """The rows of ``split`` normalised with ``normalization``, as a torch ``Dataset``."""
         metadata = self.metadata(split)
         return SpectrogramDataset(normalization(self.log_spectrograms(split)),
-                                  metadata["label"].to_numpy(), metadata)
+                                  metadata["label"].to_numpy(), metadata,
+                                  input_frames=self.transform.input_frames)
 
     def _rows(self, split: str) -> np.ndarray:
         return split_rows(self.dataset.metadata, self.assignment, split)
@@ -342,8 +371,8 @@ def open_data(
     ----------
     root : path-like
         Dataset folder (with ``manifest.json``).
-    transform : SpectrogramTransform
-        The transform; its channel must be one of the dataset's.
+    transform : SpectrogramTransform or ml.order_input.OrderSpectrogramTransform
+        The transform; its channels must be the dataset's.
     cache_dir : path-like
         Folder of cache entries, one ``<key>/`` per dataset hash and transform.
     split_set : str, optional
@@ -356,8 +385,9 @@ def open_data(
     if not (root / "manifest.json").is_file():
         raise ParameterError("data", str(root), "a dataset folder holding manifest.json")
     dataset = open_dataset(root)
-    if transform.channel not in dataset.channels:
-        raise ParameterError("channel", transform.channel, f"one of {list(dataset.channels)}")
+    for channel in transform.channels:
+        if channel not in dataset.channels:
+            raise ParameterError("channel", channel, f"one of {list(dataset.channels)}")
     assignment = split_assignment(dataset, split_set)
     data_hash = dataset_hash(root)
     if expected_hash is not None and data_hash != expected_hash:
@@ -373,42 +403,44 @@ def open_data(
                           values=np.load(folder / "spectrograms.npy", mmap_mode="r"))
 
 
-def _write_cache(dataset: Dataset, transform: SpectrogramTransform, folder: Path,
-                 data_hash: str) -> None:
+def _write_cache(dataset: Dataset, transform, folder: Path, data_hash: str) -> None:
     """Compute every row's spectrogram into ``folder/spectrograms.npy`` in ``sample_id`` order.
 
-    The array goes to a temp file that is renamed into place; ``info.json``, written last,
-    marks the entry complete.
+    Rows with fewer frames than the longest are padded with NaN. The array goes to a temp file
+    that is renamed into place; ``info.json``, written last, marks the entry complete.
     """
     fs_hz = float(dataset.file_metadata["fs_hz"])
     ids = dataset.metadata["sample_id"].to_numpy()
     position = np.searchsorted(np.sort(ids), ids)
     tmp = folder / f".spectrograms.npy.{secrets.token_hex(4)}.tmp"
+    parts, n_samples = [], None
+    for entry in dataset.manifest.shards:
+        signals = read_shard(dataset.root / entry.path, channels=transform.channels).signals
+        length = signals[transform.channels[0]].shape[1]
+        n_samples = length if n_samples is None else n_samples
+        if length != n_samples:
+            raise ValueError(f"{entry.path}: {transform.channels[0]} has {length} "
+                             f"samples per row, the first shard {n_samples}")
+        for first in range(0, len(signals[transform.channels[0]]), _BATCH_ROWS):
+            batch = {name: values[first:first + _BATCH_ROWS] for name, values in signals.items()}
+            parts.append(transform.compute(batch, fs_hz))
+    shape = (len(ids), parts[0].shape[1], max(part.shape[2] for part in parts))
+    folder.mkdir(parents=True, exist_ok=True)
     try:
-        values, start = None, 0
-        for entry in dataset.manifest.shards:
-            signals = read_shard(dataset.root / entry.path,
-                                 channels=(transform.channel,)).signals[transform.channel]
-            if values is None:
-                n_samples = signals.shape[1]
-                shape = (len(ids), transform.frame_samples(fs_hz)[0] // 2 + 1,
-                         transform.n_frames(n_samples, fs_hz))
-                folder.mkdir(parents=True, exist_ok=True)
-                values = np.lib.format.open_memmap(tmp, mode="w+", dtype=np.float32, shape=shape)
-            if signals.shape[1] != n_samples:
-                raise ValueError(f"{entry.path}: {transform.channel} has {signals.shape[1]} "
-                                 f"samples per row, the first shard {n_samples}")
-            for first in range(0, len(signals), _BATCH_ROWS):
-                batch = _readonly_tensor(signals[first:first + _BATCH_ROWS])
-                rows = position[start + first:start + first + len(batch)]
-                values[rows] = transform(batch, fs_hz).numpy()
-            start += len(signals)
+        values = np.lib.format.open_memmap(tmp, mode="w+", dtype=np.float32, shape=shape)
+        start = 0
+        for part in parts:
+            rows = position[start:start + len(part)]
+            values[rows] = np.nan
+            values[rows, :, :part.shape[2]] = part
+            start += len(part)
         values.flush()
         del values
         os.replace(tmp, folder / "spectrograms.npy")
     finally:
         tmp.unlink(missing_ok=True)
-    info = {"dataset_hash": data_hash, "transform": transform.to_dict(), "fs_hz": fs_hz}
+    info = {"dataset_hash": data_hash, "input": transform.input,
+            "transform": transform.to_dict(), "fs_hz": fs_hz}
     atomic_write_text(folder / "info.json", json.dumps(info, indent=2, sort_keys=True) + "\n")
 
 

@@ -8,10 +8,11 @@ from pathlib import Path
 
 import torch
 
-from ml.data import Normalization, SpectrogramTransform, open_data
+from ml.data import Normalization, open_data
 from ml.metrics import compute_metrics, write_metrics
 from ml.model import SeverityCNN
-from ml.train import check_device, predict, read_run, torch_settings
+from ml.order_input import transform_from_run
+from ml.train import check_device, predict_proba, read_run, torch_settings
 
 __all__ = ["evaluate"]
 
@@ -31,7 +32,16 @@ def evaluate(
     comes from the run's split set. Writes ``run/metrics-<split>.json`` (the keys of
     :func:`ml.metrics.compute_metrics`, plus ``model``, ``split``, ``split_set``,
     ``dataset_hash`` and the mean cross-entropy ``loss``) and ``run/confusion-<split>.png``.
-    The spectrograms come from ``cache_dir`` (default ``run/cache``).
+    The spectrograms come from ``cache_dir`` (default ``run/cache``), with the transform
+    ``run.json`` records (its ``input``, time or order, and fields).
+
+    Returns
+    -------
+    dict
+        ``split`` and the document written, plus (not written) ``predictions``, the predicted
+        class of every row of the split in ``sample_id`` order, and ``probabilities``, their
+        softmax class probabilities ``(n, n_classes)``, for
+        :func:`ml.metrics.compute_metrics`.
 
     Raises
     ------
@@ -43,7 +53,7 @@ def evaluate(
     info = read_run(run, kind="cnn")
     check_device(device)
     with torch_settings(threads):
-        spectrograms = open_data(data, transform=SpectrogramTransform(**info["transform"]),
+        spectrograms = open_data(data, transform=transform_from_run(info),
                                  cache_dir=run / "cache" if cache_dir is None else cache_dir,
                                  split_set=info["split_set"],
                                  expected_hash=info["dataset_hash"])
@@ -54,10 +64,12 @@ def evaluate(
                             n_classes=len(info["class_names"]), width=info["model"]["width"],
                             dropout=info["model"]["dropout"], seed=0)
         model.load_state_dict(torch.load(run / "model.pt", map_location="cpu", weights_only=True))
-        predictions, loss = predict(model.to(device), dataset, device=device)
+        probabilities, loss = predict_proba(model.to(device), dataset, device=device)
+    predictions = probabilities.argmax(axis=1)
     metrics = compute_metrics(dataset.labels.numpy(), predictions,
                               class_names=info["class_names"], metadata=dataset.metadata)
     document = {"model": "cnn", "dataset_hash": info["dataset_hash"],
                 "split_set": info["split_set"], "loss": loss, **metrics}
     write_metrics(run, split, document)
-    return {"split": split, **document}
+    return {"split": split, **document, "predictions": predictions,
+            "probabilities": probabilities}

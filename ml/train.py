@@ -40,15 +40,19 @@ import datagen
 from datagen.errors import ParameterError, require_int, require_range
 from datagen.dataset.files import atomic_write_bytes, atomic_write_text
 from ml.data import SpectrogramDataset, SpectrogramTransform, open_data
+from ml.order_input import OrderSpectrogramTransform
 from ml.metrics import pyplot, save_png
 from ml.model import SeverityCNN, count_parameters
 
 __all__ = [
+    "SCHEDULES",
     "Hyperparameters",
     "check_device",
     "check_run_folder",
     "clear_run_folder",
     "predict",
+    "predict_proba",
+    "random_crops",
     "read_run",
     "torch_settings",
     "train",
@@ -56,12 +60,19 @@ __all__ = [
 ]
 
 DEVICES = ("cpu", "cuda")
+SCHEDULES = ("constant", "onecycle")
+"""Learning-rate schedules: a constant ``learning_rate``, or one cycle peaking at it."""
 _STALE = ("run.json", "metrics-*.json", "confusion-*.png", "*/metrics-*.json", "*/confusion-*.png")
 
 
 @dataclass(frozen=True, kw_only=True)
 class Hyperparameters:
     """Optimisation and model settings (Adam; defaults after Zhao et al. 2020, see BENCHMARK).
+
+    ``schedule="onecycle"`` runs the one-cycle policy of Smith & Topin [1]_ over ``epochs``
+    (:class:`torch.optim.lr_scheduler.OneCycleLR`: a cosine warm-up over the first
+    ``warmup`` fraction of the steps from ``learning_rate / 25`` to ``learning_rate``, then a
+    cosine decay to ``learning_rate / 1e4``); early stopping may end it before the last step.
 
     Parameters
     ----------
@@ -75,6 +86,15 @@ class Hyperparameters:
         Stop after this many epochs without a lower validation loss (>= 1).
     width, dropout : int, float
         Passed to :class:`ml.model.SeverityCNN`.
+    schedule : {"constant", "onecycle"}
+        Learning-rate schedule, see above.
+    warmup : float
+        Fraction of the one-cycle steps spent warming up, in (0, 1).
+
+    References
+    ----------
+    .. [1] L. N. Smith, N. Topin, "Super-convergence: very fast training of neural networks
+       using large learning rates", Proc. SPIE 11006 (2019) 1100612, arXiv:1708.07120.
     """
 
     epochs: int = 30
@@ -84,8 +104,13 @@ class Hyperparameters:
     patience: int = 8
     width: int = 64
     dropout: float = 0.2
+    schedule: str = "onecycle"
+    warmup: float = 0.3
 
     def __post_init__(self) -> None:
+        if self.schedule not in SCHEDULES:
+            raise ParameterError("schedule", self.schedule, f"one of {list(SCHEDULES)}")
+        require_range("warmup", self.warmup, 0.0, 1.0, low_open=True, high_open=True)
         for name in ("epochs", "batch_size", "patience", "width"):
             require_int(name, getattr(self, name), 1)
         require_range("learning_rate", self.learning_rate, 0.0, low_open=True)
@@ -97,7 +122,7 @@ def train(
     data: str | os.PathLike,
     out: str | os.PathLike,
     *,
-    transform: SpectrogramTransform = SpectrogramTransform(),
+    transform: SpectrogramTransform | OrderSpectrogramTransform = SpectrogramTransform(),
     hyperparameters: Hyperparameters = Hyperparameters(),
     seed: int = 0,
     split_set: str | None = None,
@@ -115,12 +140,14 @@ def train(
         Built dataset folder.
     out : path-like
         Run folder; refused if it already holds a run, unless ``overwrite``.
-    transform : SpectrogramTransform
-        Input channel and STFT settings.
+    transform : SpectrogramTransform or OrderSpectrogramTransform
+        The input: a time-frequency STFT of the record, or an order spectrogram
+        (:mod:`ml.order_input`), trained on random crops of ``input_revs`` revolutions and
+        evaluated on the whole record.
     hyperparameters : Hyperparameters
         Optimisation and model settings.
     seed : int
-        Root seed of weights, data order and dropout (>= 0).
+        Root seed of weights, data order, dropout and crop starts (>= 0).
     split_set : str, optional
         A split set in ``data/splits/`` instead of the ``split`` column.
     device : {"cpu", "cuda"}
@@ -137,9 +164,12 @@ def train(
     out = Path(out)
     require_int("seed", seed, 0)
     check_device(device)
+    if not isinstance(transform, (SpectrogramTransform, OrderSpectrogramTransform)):
+        raise ParameterError("transform", type(transform).__name__,
+                             "a SpectrogramTransform or an OrderSpectrogramTransform")
     check_run_folder(out, overwrite=overwrite)
-    init_seed, order_seed, dropout_seed = (
-        int(s) for s in np.random.SeedSequence(seed).generate_state(3))
+    init_seed, order_seed, dropout_seed, crop_seed = (
+        int(s) for s in np.random.SeedSequence(seed).generate_state(4))
     with torch_settings(threads), torch.random.fork_rng(devices=_rng_devices(device)):
         torch.manual_seed(dropout_seed)
         spectrograms = open_data(data, transform=transform,
@@ -153,7 +183,7 @@ def train(
                             width=hyperparameters.width, dropout=hyperparameters.dropout,
                             seed=init_seed).to(device)
         history = _fit(model, train_set, validation_set, hyperparameters, device=device,
-                       order_seed=order_seed, progress=progress)
+                       order_seed=order_seed, crop_seed=crop_seed, progress=progress)
     run = {
         "kind": "cnn",
         "dataset_hash": spectrograms.dataset_hash,
@@ -162,13 +192,16 @@ def train(
         "split_set": split_set,
         "split_sizes": {s: len(spectrograms.metadata(s)) for s in spectrograms.splits},
         "class_names": class_names,
+        "input": transform.input,
         "transform": transform.to_dict(),
-        "input_shape": list(train_set.inputs.shape[1:]),
+        "input_shape": [train_set.inputs.shape[1],
+                        transform.input_frames or train_set.inputs.shape[2]],
         "model": {"class": "SeverityCNN", "width": hyperparameters.width,
                   "dropout": hyperparameters.dropout, "n_parameters": count_parameters(model)},
         "hyperparameters": asdict(hyperparameters),
         "seed": seed,
-        "derived_seeds": {"init": init_seed, "data_order": order_seed, "dropout": dropout_seed},
+        "derived_seeds": {"init": init_seed, "data_order": order_seed, "dropout": dropout_seed,
+                          "crop": crop_seed},
         "device": device,
         "threads": threads,
         "best_epoch": history["best_epoch"],
@@ -190,16 +223,46 @@ def predict(
     model: nn.Module, dataset: SpectrogramDataset, *, device: str = "cpu", batch_size: int = 256
 ) -> tuple[np.ndarray, float]:
     """Predicted classes of every row of ``dataset`` (model in eval mode) and the mean loss."""
+    probabilities, loss = predict_proba(model, dataset, device=device, batch_size=batch_size)
+    return probabilities.argmax(axis=1), loss
+
+
+def predict_proba(
+    model: nn.Module, dataset: SpectrogramDataset, *, device: str = "cpu", batch_size: int = 256
+) -> tuple[np.ndarray, float]:
+    """Class probabilities (softmax, ``(n, n_classes)``) of every row and the mean loss.
+
+    Each row is read whole, its valid frames only: rows of equal length go through the model
+    together. After global average pooling the head is linear, so on an order spectrogram this
+    is the mean of the logits of every crop of the record, up to the edges of the convolutions:
+    a deterministic rule that uses every revolution, not only the first ``input_revs``.
+    """
     model.eval()
-    predictions, loss = [], 0.0
+    logits = torch.empty(len(dataset), model.n_classes)
     with torch.no_grad():
-        for start in range(0, len(dataset), batch_size):
-            inputs = dataset.inputs[start:start + batch_size].to(device)
-            labels = dataset.labels[start:start + batch_size].to(device)
-            logits = model(inputs)
-            loss += nn.functional.cross_entropy(logits, labels, reduction="sum").item()
-            predictions.append(logits.argmax(dim=1).cpu().numpy())
-    return np.concatenate(predictions), loss / len(dataset)
+        for length in torch.unique(dataset.n_frames).tolist():
+            rows = torch.nonzero(dataset.n_frames == length).flatten()
+            for start in range(0, len(rows), batch_size):
+                chosen = rows[start:start + batch_size]
+                inputs = dataset.inputs[chosen, :, :length].to(device)
+                logits[chosen] = model(inputs).cpu()
+    loss = nn.functional.cross_entropy(logits, dataset.labels, reduction="mean").item()
+    return torch.softmax(logits, dim=1).numpy(), loss
+
+
+def random_crops(dataset: SpectrogramDataset, rows: torch.Tensor,
+                 generator: torch.Generator) -> torch.Tensor:
+    """Inputs of ``rows``: each a crop of ``input_frames`` from a random start frame.
+
+    With ``input_frames`` None the whole rows. The start is uniform over the frames where a
+    whole crop fits in the row's valid frames (a random start revolution, in steps of the hop).
+    """
+    if dataset.input_frames is None:
+        return dataset.inputs[rows]
+    span = dataset.n_frames[rows] - dataset.input_frames + 1
+    starts = (torch.rand(len(rows), generator=generator) * span).long()
+    frames = starts[:, None] + torch.arange(dataset.input_frames)
+    return dataset.inputs[rows[:, None], :, frames].transpose(1, 2)
 
 
 @contextlib.contextmanager
@@ -263,31 +326,40 @@ def check_device(device: str) -> None:
 
 def _fit(
     model: SeverityCNN, train_set: SpectrogramDataset, validation_set: SpectrogramDataset,
-    hp: Hyperparameters, *, device: str, order_seed: int, progress: bool,
+    hp: Hyperparameters, *, device: str, order_seed: int, crop_seed: int, progress: bool,
 ) -> dict[str, object]:
     """Adam on the train set; keep the weights of the epoch with the lowest validation loss."""
     optimizer = torch.optim.Adam(model.parameters(), lr=hp.learning_rate,
                                  weight_decay=hp.weight_decay)
-    loader = torch.utils.data.DataLoader(
-        train_set, batch_size=hp.batch_size, shuffle=True,
-        generator=torch.Generator().manual_seed(order_seed))
+    order = torch.Generator().manual_seed(order_seed)
+    crops = torch.Generator().manual_seed(crop_seed)
+    n_batches = -(-len(train_set) // hp.batch_size)
+    scheduler = (torch.optim.lr_scheduler.OneCycleLR(
+        optimizer, max_lr=hp.learning_rate, epochs=hp.epochs, steps_per_epoch=n_batches,
+        pct_start=hp.warmup) if hp.schedule == "onecycle" else None)
     epochs, best_loss, best_state, best_epoch = [], float("inf"), None, 0
     bar = tqdm(range(1, hp.epochs + 1), desc="train", unit="epoch", disable=not progress)
     for epoch in bar:
         model.train()
         total, correct = 0.0, 0
-        for inputs, labels in loader:
-            inputs, labels = inputs.to(device), labels.to(device)
+        permutation = torch.randperm(len(train_set), generator=order)
+        for first in range(0, len(train_set), hp.batch_size):
+            rows = permutation[first:first + hp.batch_size]
+            inputs = random_crops(train_set, rows, crops).to(device)
+            labels = train_set.labels[rows].to(device)
             logits = model(inputs)
             loss = nn.functional.cross_entropy(logits, labels)
             optimizer.zero_grad()
             loss.backward()
             optimizer.step()
+            if scheduler is not None:
+                scheduler.step()
             total += loss.item() * len(labels)
             correct += int((logits.argmax(dim=1) == labels).sum())
         predictions, validation_loss = predict(model, validation_set, device=device)
         record = {"epoch": epoch, "train_loss": total / len(train_set),
                   "train_accuracy": correct / len(train_set),
+                  "learning_rate": optimizer.param_groups[0]["lr"],
                   "validation_loss": validation_loss,
                   "validation_accuracy": float(np.mean(predictions
                                                        == validation_set.labels.numpy()))}

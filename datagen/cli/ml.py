@@ -12,12 +12,20 @@ from pathlib import Path
 
 def _train(args: argparse.Namespace) -> int:
     from ml.data import SpectrogramTransform
+    from ml.order_input import OrderSpectrogramTransform
     from ml.train import Hyperparameters, train
 
-    transform = SpectrogramTransform(channel=args.channel, window_s=args.window_s,
-                                     hop_s=args.hop_s)
+    if args.input == "time":
+        transform = SpectrogramTransform(channel=args.channel, window_s=args.window_s,
+                                         hop_s=args.hop_s)
+    else:
+        transform = OrderSpectrogramTransform(
+            channel=args.channel, samples_per_rev=args.samples_per_rev,
+            window_revs=args.window_revs, hop_revs=args.hop_revs, max_order=args.max_order,
+            input_revs=args.input_revs)
     hyperparameters = Hyperparameters(epochs=args.epochs, batch_size=args.batch_size,
-                                      learning_rate=args.lr, patience=args.patience)
+                                      learning_rate=args.lr, patience=args.patience,
+                                      schedule=args.schedule)
     run = train(args.data, args.out, transform=transform, hyperparameters=hyperparameters,
                 seed=args.seed, split_set=args.split_set, device=args.device,
                 threads=args.threads, overwrite=args.overwrite)
@@ -67,8 +75,22 @@ def add_ml_commands(sub) -> None:
     p.add_argument("--batch-size", type=int, default=32)
     p.add_argument("--lr", type=float, default=1e-3, help="Adam learning rate")
     p.add_argument("--patience", type=int, default=8, help="epochs without a lower validation loss")
-    p.add_argument("--window-s", type=float, default=0.0256, help="STFT frame length in seconds")
-    p.add_argument("--hop-s", type=float, default=0.0128, help="STFT hop in seconds")
+    p.add_argument("--schedule", choices=["constant", "onecycle"], default="onecycle",
+                   help="learning-rate schedule (one cycle peaks at --lr)")
+    p.add_argument("--input", choices=["time", "order"], default="time",
+                   help="time-frequency STFT, or order spectrogram on the speed_hz channel")
+    g = p.add_argument_group("--input time")
+    g.add_argument("--window-s", type=float, default=0.0256, help="STFT frame length in seconds")
+    g.add_argument("--hop-s", type=float, default=0.0128, help="STFT hop in seconds")
+    g = p.add_argument_group("--input order")
+    g.add_argument("--samples-per-rev", type=int, default=2048,
+                   help="angle-grid points per pinion revolution")
+    g.add_argument("--window-revs", type=float, default=2.0, help="frame length in revolutions")
+    g.add_argument("--hop-revs", type=float, default=0.5, help="frame advance in revolutions")
+    g.add_argument("--max-order", type=float, default=200.0, help="highest order kept")
+    g.add_argument("--input-revs", type=float, default=8.0,
+                   help="revolutions per input (a random crop in training, the whole record "
+                        "at evaluation)")
     _add_common(p)
     _add_device(p)
     p.set_defaults(func=_train)

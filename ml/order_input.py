@@ -1,0 +1,216 @@
+"""Order-domain spectrograms: the record resampled on shaft angle, then a short-time spectrum.
+
+Under variable speed a time-frequency spectrogram moves every mesh harmonic to other bins with
+the speed. Resampled on the shaft angle (computed order tracking, Fyfe & Munck [1]_), the
+signal's shaft-synchronous content sits at fixed orders: with a frame of ``window_revs``
+revolutions, bin ``k`` is order ``k / window_revs``, so the pinion's mesh harmonics (19, 38, ...
+for 19 teeth) and their once-per-revolution sidebands fall into the same bins at every speed.
+
+:class:`OrderSpectrogramTransform` gives one record a log-amplitude array ``(n_bins, n_frames)``
+(orders by revolutions); records hold different numbers of revolutions, so the cache of
+:mod:`ml.data` pads each row with NaN after its last frame. A model input is a crop of
+``input_revs`` revolutions (a random start as training augmentation); at evaluation the model
+reads the whole record (see :mod:`ml.train`).
+
+References
+----------
+.. [1] K. R. Fyfe, E. D. S. Munck, "Analysis of computed order tracking", Mech. Syst. Signal
+   Process. 11 (1997) 187-205.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from dataclasses import asdict, dataclass
+from typing import ClassVar
+
+import numpy as np
+from scipy.integrate import cumulative_trapezoid
+
+from datagen.analysis.order_tracking import angular_resample
+from datagen.errors import ParameterError, require_int, require_range
+from ml.data import SPEED_CHANNEL, SpectrogramTransform
+from ml.model import MIN_FRAMES
+
+__all__ = ["INPUTS", "OrderSpectrogramTransform", "shaft_angle", "transform_from_run"]
+
+
+def shaft_angle(speed_hz: np.ndarray, fs_hz: float) -> np.ndarray:
+    """Shaft angle in rad, ``2 pi`` times the trapezoidal running integral of the speed (float64).
+
+    Works along the last axis, so one record ``(n,)`` or a batch ``(rows, n)``.
+
+    Examples
+    --------
+    >>> shaft_angle(np.full(5, 10.0), 10.0).round(4).tolist()
+    [0.0, 6.2832, 12.5664, 18.8496, 25.1327]
+    """
+    speed = np.asarray(speed_hz, dtype=np.float64)  # float32 sums drift in angle
+    return 2.0 * math.pi * cumulative_trapezoid(speed, dx=1.0 / fs_hz, axis=-1, initial=0.0)
+
+
+@dataclass(frozen=True, kw_only=True)
+class OrderSpectrogramTransform:
+    """A vibration channel and its speed channel to a log-amplitude order spectrogram.
+
+    The record is resampled to ``samples_per_rev`` points per pinion revolution on the angle
+    ``2 pi * cumulative_trapezoid(speed_hz)`` (:func:`datagen.analysis.order_tracking.angular_resample`,
+    whole revolutions only). Frames of ``window_revs`` revolutions with a periodic Hann window
+    advance by ``hop_revs``; each is scaled by ``2 / sum(window)`` (a component of amplitude A
+    on a bin reads A) and the bins of orders ``0 .. max_order`` are kept as
+    ``log(max(amplitude, floor))``.
+
+    The defaults suit benchmark v1 (fs 20 kHz, 1-s records, pinion 10-30 Hz mean with up to
+    about 5 % fluctuation, anti-aliasing passband to 0.4 fs):
+
+    - ``samples_per_rev = 2048``: order Nyquist 1024, at the slowest shaft (about 9.8 Hz)
+      10 kHz, the record's own Nyquist, so the resampling itself aliases nothing;
+    - ``max_order = 200``: the band usable in every record is order ``0.4 fs / f_max`` = 8 kHz
+      / 33 Hz = 242 at the fastest instantaneous speed; 200 keeps ten mesh harmonics
+      (19 ... 190) and their sidebands, common to all records;
+    - ``window_revs = 2``: 0.5-order bins, so integer orders are two bins apart, where the Hann
+      window's leakage vanishes: a once-per-revolution sideband is not hidden in the main lobe
+      of its mesh harmonic; ``hop_revs = 0.5`` gives ``2 n_revs - 3`` frames;
+    - ``input_revs = 8``: shorter than the 9 whole revolutions of the slowest record, so every
+      record gives at least one input; 13 frames.
+
+    Parameters
+    ----------
+    channel : str
+        Vibration column to transform; the speed comes from ``speed_hz``.
+    samples_per_rev : int
+        Points per revolution of the angle grid (>= 8).
+    window_revs, hop_revs : float
+        Frame length and advance in revolutions; ``window_revs * samples_per_rev`` and
+        ``hop_revs * samples_per_rev`` must be whole numbers, ``0 < hop_revs <= window_revs``.
+    max_order : float
+        Highest order kept, in (0, samples_per_rev / 2].
+    input_revs : float
+        Revolutions per model input (a crop of the record), at least ``window_revs`` and long
+        enough for :data:`ml.model.MIN_FRAMES` frames.
+    floor : float
+        Smallest amplitude before the logarithm (> 0).
+
+    Examples
+    --------
+    >>> t = OrderSpectrogramTransform()
+    >>> t.n_bins, t.input_frames
+    (401, 13)
+    >>> fs = 20_000.0
+    >>> speed = np.linspace(10.0, 20.0, 20_000)  # a run-up: a linear chirp in speed
+    >>> x = np.cos(19 * shaft_angle(speed, fs))  # the mesh order of a 19-tooth pinion
+    >>> spec = t.record(x, speed, fs)
+    >>> spec.shape, set(spec.argmax(axis=0).tolist())  # order 19 = bin 38 in every frame
+    ((401, 25), {38})
+    """
+
+    input: ClassVar[str] = "order"
+    channel: str = "accel_pinion_y"
+    samples_per_rev: int = 2048
+    window_revs: float = 2.0
+    hop_revs: float = 0.5
+    max_order: float = 200.0
+    input_revs: float = 8.0
+    floor: float = 1e-6
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.channel, str) or not self.channel:
+            raise ParameterError("channel", self.channel, "a channel name")
+        require_int("samples_per_rev", self.samples_per_rev, 8)
+        require_range("window_revs", self.window_revs, 0.0, low_open=True)
+        require_range("hop_revs", self.hop_revs, 0.0, self.window_revs, low_open=True)
+        for name in ("window_revs", "hop_revs"):
+            points = getattr(self, name) * self.samples_per_rev
+            if abs(points - round(points)) > 1e-9:
+                raise ParameterError(name, getattr(self, name),
+                                     f"a multiple of 1/samples_per_rev = 1/{self.samples_per_rev}")
+        require_range("max_order", self.max_order, 0.0, self.samples_per_rev / 2, low_open=True)
+        require_range("input_revs", self.input_revs, self.window_revs)
+        require_range("floor", self.floor, 0.0, low_open=True)
+        if self.input_frames < MIN_FRAMES:
+            raise ParameterError(
+                "input_revs", self.input_revs,
+                f"long enough for {MIN_FRAMES} frames of {self.window_revs:g} revolutions "
+                f"every {self.hop_revs:g} (got {self.input_frames})")
+
+    @property
+    def channels(self) -> tuple[str, str]:
+        """Columns read per record: the vibration channel and the speed."""
+        return self.channel, SPEED_CHANNEL
+
+    @property
+    def frame_points(self) -> tuple[int, int]:
+        """Frame length and hop in angle-grid points."""
+        return (round(self.window_revs * self.samples_per_rev),
+                round(self.hop_revs * self.samples_per_rev))
+
+    @property
+    def n_bins(self) -> int:
+        """Order bins kept: orders ``k / window_revs`` for ``k = 0 .. max_order * window_revs``."""
+        return math.floor(self.max_order * self.window_revs + 1e-9) + 1
+
+    @property
+    def input_frames(self) -> int:
+        """Frames in one model input of ``input_revs`` revolutions."""
+        return self._frames(round(self.input_revs * self.samples_per_rev))
+
+    def record(self, x: np.ndarray, speed_hz: np.ndarray, fs_hz: float) -> np.ndarray:
+        """Log-amplitude order spectrogram ``(n_bins, n_frames)`` of one record.
+
+        Raises
+        ------
+        ParameterError
+            If the record holds fewer revolutions than one input (``input_revs``).
+        """
+        _, x_angle = angular_resample(np.asarray(x, dtype=np.float64), fs_hz,
+                                      shaft_angle(speed_hz, fs_hz),
+                                      samples_per_rev=self.samples_per_rev)
+        n_frames = self._frames(x_angle.size)
+        if n_frames < self.input_frames:
+            raise ParameterError(
+                "input_revs", self.input_revs,
+                f"at most the {x_angle.shape[0]} whole revolutions of the record")
+        length, hop = self.frame_points
+        window = np.hanning(length + 1)[:-1]  # periodic Hann
+        frames = np.lib.stride_tricks.sliding_window_view(x_angle.ravel(), length)[::hop]
+        spectrum = np.fft.rfft(frames[:n_frames] * window, axis=1)[:, :self.n_bins]
+        amplitude = np.abs(spectrum) * (2.0 / window.sum())
+        return np.log(np.maximum(amplitude, self.floor)).T.astype(np.float32)
+
+    def compute(self, signals: dict[str, np.ndarray], fs_hz: float) -> np.ndarray:
+        """Spectrograms ``(rows, n_bins, max n_frames)`` of a batch, NaN after a row's last frame."""
+        records = [self.record(x, speed, fs_hz)
+                   for x, speed in zip(signals[self.channel], signals[SPEED_CHANNEL])]
+        out = np.full((len(records), self.n_bins, max(r.shape[1] for r in records)), np.nan,
+                      dtype=np.float32)
+        for row, spec in enumerate(records):
+            out[row, :, :spec.shape[1]] = spec
+        return out
+
+    def to_dict(self) -> dict[str, object]:
+        """The fields as a JSON-ready dict (``OrderSpectrogramTransform(**d)`` rebuilds it)."""
+        return asdict(self)
+
+    def cache_key(self, data_hash: str) -> str:
+        """Cache folder name: 24 hex digits of SHA-256 over the dataset hash, kind and fields."""
+        text = json.dumps({"dataset_hash": data_hash, "input": self.input,
+                           "transform": self.to_dict()}, sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()[:24]
+
+    def _frames(self, points: int) -> int:
+        length, hop = self.frame_points
+        return 1 + (points - length) // hop if points >= length else 0
+
+
+INPUTS = {"time": SpectrogramTransform, "order": OrderSpectrogramTransform}
+"""Transform class per ``--input`` kind."""
+
+
+def transform_from_run(info: dict) -> SpectrogramTransform | OrderSpectrogramTransform:
+    """The transform a ``run.json`` document records (runs without ``input`` are ``time``)."""
+    kind = info.get("input", "time")
+    if kind not in INPUTS:
+        raise ParameterError("input", kind, f"one of {list(INPUTS)}")
+    return INPUTS[kind](**info["transform"])
