@@ -90,6 +90,10 @@ class OrderSpectrogramTransform:
     input_revs : float
         Revolutions per model input (a crop of the record), at least ``window_revs`` and long
         enough for :data:`ml.model.MIN_FRAMES` frames.
+    integer_orders : bool
+        Keep only the bins of whole orders (every ``window_revs``-th bin; ``window_revs`` must
+        then be a whole number): the shaft-synchronous content, mesh harmonics and their
+        sidebands, integrated coherently over the frame, without the bins between them.
     floor : float
         Smallest amplitude before the logarithm (> 0).
 
@@ -113,6 +117,7 @@ class OrderSpectrogramTransform:
     hop_revs: float = 0.5
     max_order: float = 200.0
     input_revs: float = 8.0
+    integer_orders: bool = False
     floor: float = 1e-6
 
     def __post_init__(self) -> None:
@@ -129,6 +134,11 @@ class OrderSpectrogramTransform:
         require_range("max_order", self.max_order, 0.0, self.samples_per_rev / 2, low_open=True)
         require_range("input_revs", self.input_revs, self.window_revs)
         require_range("floor", self.floor, 0.0, low_open=True)
+        if not isinstance(self.integer_orders, bool):
+            raise ParameterError("integer_orders", self.integer_orders, "True or False")
+        if self.integer_orders and self.window_revs != round(self.window_revs):
+            raise ParameterError("window_revs", self.window_revs,
+                                 "a whole number of revolutions with integer_orders")
         if self.input_frames < MIN_FRAMES:
             raise ParameterError(
                 "input_revs", self.input_revs,
@@ -147,9 +157,14 @@ class OrderSpectrogramTransform:
                 round(self.hop_revs * self.samples_per_rev))
 
     @property
+    def bin_step(self) -> int:
+        """Spectrum bins from one kept bin to the next (``window_revs`` with integer orders)."""
+        return round(self.window_revs) if self.integer_orders else 1
+
+    @property
     def n_bins(self) -> int:
-        """Order bins kept: orders ``k / window_revs`` for ``k = 0 .. max_order * window_revs``."""
-        return math.floor(self.max_order * self.window_revs + 1e-9) + 1
+        """Order bins kept: orders ``0, s / window_revs, 2 s / window_revs .. max_order``."""
+        return math.floor(self.max_order * self.window_revs / self.bin_step + 1e-9) + 1
 
     @property
     def input_frames(self) -> int:
@@ -175,7 +190,8 @@ class OrderSpectrogramTransform:
         length, hop = self.frame_points
         window = np.hanning(length + 1)[:-1]  # periodic Hann
         frames = np.lib.stride_tricks.sliding_window_view(x_angle.ravel(), length)[::hop]
-        spectrum = np.fft.rfft(frames[:n_frames] * window, axis=1)[:, :self.n_bins]
+        spectrum = np.fft.rfft(frames[:n_frames] * window, axis=1)[
+            :, :self.n_bins * self.bin_step:self.bin_step]
         amplitude = np.abs(spectrum) * (2.0 / window.sum())
         return np.log(np.maximum(amplitude, self.floor)).T.astype(np.float32)
 
