@@ -81,7 +81,8 @@ class Hyperparameters:
     batch_size : int
         Training batch size (>= 1).
     learning_rate, weight_decay : float
-        Adam step size (> 0) and L2 weight decay (>= 0).
+        Adam step size (> 0; the peak of the one-cycle schedule, chosen on the validation split
+        of benchmark v1 over 1e-3) and L2 weight decay (>= 0).
     patience : int
         Stop after this many epochs without a lower validation loss (>= 1).
     width, dropout : int, float
@@ -97,9 +98,9 @@ class Hyperparameters:
        using large learning rates", Proc. SPIE 11006 (2019) 1100612, arXiv:1708.07120.
     """
 
-    epochs: int = 30
+    epochs: int = 40
     batch_size: int = 32
-    learning_rate: float = 1e-3
+    learning_rate: float = 3e-3
     weight_decay: float = 1e-5
     patience: int = 8
     width: int = 64
@@ -122,7 +123,7 @@ def train(
     data: str | os.PathLike,
     out: str | os.PathLike,
     *,
-    transform: SpectrogramTransform | OrderSpectrogramTransform = SpectrogramTransform(),
+    transform: SpectrogramTransform | OrderSpectrogramTransform = OrderSpectrogramTransform(),
     hyperparameters: Hyperparameters = Hyperparameters(),
     seed: int = 0,
     split_set: str | None = None,

@@ -66,19 +66,21 @@ def _add_device(p) -> None:
 
 def add_ml_commands(sub) -> None:
     """Register the ML subcommands on the ``datagen`` subparsers object ``sub``."""
-    p = sub.add_parser("train", help="train the severity CNN on a dataset's spectrograms")
+    p = sub.add_parser("train", help="train the severity CNN on a dataset's order (or "
+                                     "time-frequency) spectrograms")
     p.add_argument("data", type=Path, help="built dataset folder")
     p.add_argument("--out", type=Path, required=True, help="run folder to write")
-    p.add_argument("--epochs", type=int, default=30,
+    p.add_argument("--epochs", type=int, default=40,
                    help="most epochs (early stopping on validation)")
     p.add_argument("--seed", type=int, default=0, help="root seed of weights, data order, dropout")
     p.add_argument("--batch-size", type=int, default=32)
-    p.add_argument("--lr", type=float, default=1e-3, help="Adam learning rate")
+    p.add_argument("--lr", type=float, default=3e-3, help="Adam (peak) learning rate")
     p.add_argument("--patience", type=int, default=8, help="epochs without a lower validation loss")
     p.add_argument("--schedule", choices=["constant", "onecycle"], default="onecycle",
                    help="learning-rate schedule (one cycle peaks at --lr)")
-    p.add_argument("--input", choices=["time", "order"], default="time",
-                   help="time-frequency STFT, or order spectrogram on the speed_hz channel")
+    p.add_argument("--input", choices=["time", "order"], default="order",
+                   help="order spectrogram on the speed_hz channel (default), or time-frequency "
+                        "STFT")
     g = p.add_argument_group("--input time")
     g.add_argument("--window-s", type=float, default=0.0256, help="STFT frame length in seconds")
     g.add_argument("--hop-s", type=float, default=0.0128, help="STFT hop in seconds")

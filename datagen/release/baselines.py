@@ -1,7 +1,7 @@
 """The baselines of a release: CNN, indicator forest and majority class on every split set.
 
 For every split set and every seed (41, 42 and 43 by default) the release trains the
-spectrogram CNN (:func:`ml.train.train`, a fixed epoch budget, the epoch of lowest validation
+order-spectrogram CNN (:func:`ml.train.train`, a fixed epoch budget, the epoch of lowest validation
 loss kept) and scores it once on ``test`` (:func:`ml.evaluate.evaluate`), and fits the random
 forest on condition indicators and the majority class (:func:`ml.baselines.run_baselines`).
 The seed drives the CNN's weights, data order and dropout and the forest's ``random_state``;
@@ -101,7 +101,8 @@ def run_baselines(
     from joblib import Parallel, delayed, parallel_config
 
     from ml.baselines import indicator_table
-    from ml.data import SpectrogramTransform, open_data
+    from ml.data import open_data
+    from ml.order_input import OrderSpectrogramTransform
 
     root = Path(root)
     log = log or (lambda message: None)
@@ -109,7 +110,7 @@ def run_baselines(
     features = indicator_table(open_dataset(root), channel=CHANNEL)
     indicators_s = time.perf_counter() - start
     log(f"indicators of {len(features)} records in {indicators_s:.1f} s")
-    open_data(root, transform=SpectrogramTransform(channel=CHANNEL), cache_dir=cache_dir)
+    open_data(root, transform=OrderSpectrogramTransform(channel=CHANNEL), cache_dir=cache_dir)
     tasks = [(name, kind, seed) for name in split_sets for kind in ("cnn", "forest")
              for seed in budget.seeds]
     calls = (delayed(_run_one)(str(root), name, kind, seed, budget, str(cache_dir),
@@ -148,11 +149,13 @@ def _run_one(root: str, split_set: str, kind: str, seed: int, budget: BaselineBu
     folder = Path(root) / BASELINE_DIR / split_set / f"{kind}-seed{seed}"
     if kind == "cnn":
         from ml.evaluate import evaluate
+        from ml.order_input import OrderSpectrogramTransform
         from ml.train import Hyperparameters, train
 
         hyperparameters = Hyperparameters(epochs=budget.epochs, patience=budget.patience,
                                           batch_size=budget.batch_size)
-        run = train(root, folder, hyperparameters=hyperparameters, seed=seed,
+        run = train(root, folder, transform=OrderSpectrogramTransform(channel=CHANNEL),
+                    hyperparameters=hyperparameters, seed=seed,
                     split_set=split_set, threads=budget.threads, overwrite=True,
                     progress=False, cache_dir=cache_dir)
         metrics = evaluate(folder, root, split="test", threads=budget.threads,

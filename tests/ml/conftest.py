@@ -19,6 +19,7 @@ from scipy.integrate import cumulative_trapezoid
 
 from datagen.dataset.manifest import ManifestEntry, write_manifest
 from datagen.dataset.shards import shard_name, write_shard
+from ml.data import SpectrogramTransform
 
 FS_HZ = 4000.0
 N_SAMPLES = 2000
@@ -31,6 +32,8 @@ SPECIMENS = ([(0, "train")] * 4 + [(1, "train")] * 2 + [(2, "train")] * 2
              + [(0, "test")] * 2 + [(1, "test"), (2, "test")])
 SNR_LEVELS_DB = (math.nan, 20.0, 10.0)
 TRAIN_EPOCHS = 2
+TIME = SpectrogramTransform()
+"""The time-frequency input: the order input's default of 8 revolutions outlasts these records."""
 
 
 def make_dataset(
@@ -128,5 +131,6 @@ def trained_run(dataset, tmp_path_factory) -> Path:
     from ml.train import Hyperparameters, train
 
     out = tmp_path_factory.mktemp("run") / "run"
-    train(dataset, out, hyperparameters=Hyperparameters(epochs=TRAIN_EPOCHS), progress=False)
+    train(dataset, out, transform=TIME, hyperparameters=Hyperparameters(epochs=TRAIN_EPOCHS),
+          progress=False)
     return out

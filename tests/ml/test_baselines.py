@@ -47,7 +47,7 @@ def test_baseline_metrics_have_the_cnn_format(baseline_run, trained_run, dataset
     cnn = evaluate(shutil.copytree(trained_run, tmp_path / "run"), dataset)
     for name in ("majority", "indicators"):
         written = json.loads((out / name / "metrics-test.json").read_text())
-        assert set(written) == set(cnn) - {"loss"}
+        assert set(written) == set(cnn) - {"loss", "predictions", "probabilities"}
         assert written["dataset_hash"] == cnn["dataset_hash"]
         assert (out / name / "confusion-test.png").is_file()
     info = json.loads((out / "run.json").read_text())

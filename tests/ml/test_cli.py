@@ -10,12 +10,14 @@ import pytest
 
 from datagen.cli.app import build_parser, main
 from ml.data import SpectrogramTransform
+from ml.order_input import OrderSpectrogramTransform
 from ml.train import Hyperparameters
 
 
 def test_train_evaluate_baseline_end_to_end(dataset, tmp_path, capsys):
     run, baseline = str(tmp_path / "run"), str(tmp_path / "baseline")
-    assert main(["train", str(dataset), "--out", run, "--epochs", "2", "--seed", "3"]) == 0
+    assert main(["train", str(dataset), "--out", run, "--epochs", "2", "--seed", "3",
+                 "--input", "time"]) == 0
     assert "best epoch" in capsys.readouterr().out
     assert json.loads((tmp_path / "run" / "run.json").read_text())["seed"] == 3
     assert main(["evaluate", run, "--data", str(dataset), "--split", "test"]) == 0
@@ -31,7 +33,7 @@ def test_train_evaluate_baseline_end_to_end(dataset, tmp_path, capsys):
     (["evaluate", "{run}", "--data", "{data}", "--split", "val"],
      "split: must be one of ['test', 'train', 'validation'], got 'val'"),
     (["evaluate", "{run}", "--data", "{other}"], "the dataset the run was trained on"),
-    (["train", "{data}", "--out", "{new}", "--channel", "accel_gear_x"],
+    (["train", "{data}", "--out", "{new}", "--input", "time", "--channel", "accel_gear_x"],
      "channel: must be one of ['accel_pinion_y', 'speed_hz'], got 'accel_gear_x'"),
     (["train", "{other}", "--out", "{run}"], "pass --overwrite to replace it"),
     (["train", "{data}", "--out", "{new}", "--split-set", "iid"], "split_set: must be one of []"),
@@ -49,11 +51,14 @@ def test_bad_input_exits_2_with_a_message(args, message, dataset, other_dataset,
 def test_cli_defaults_match_the_library_defaults():
     parser = build_parser()
     args = parser.parse_args(["train", "DATA", "--out", "RUN"])
-    hp, transform = Hyperparameters(), SpectrogramTransform()
-    assert (args.epochs, args.batch_size, args.lr, args.patience) == (
-        hp.epochs, hp.batch_size, hp.learning_rate, hp.patience)
+    hp, transform, order = Hyperparameters(), SpectrogramTransform(), OrderSpectrogramTransform()
+    assert (args.epochs, args.batch_size, args.lr, args.patience, args.schedule) == (
+        hp.epochs, hp.batch_size, hp.learning_rate, hp.patience, hp.schedule)
     assert (args.channel, args.window_s, args.hop_s) == (
         transform.channel, transform.window_s, transform.hop_s)
+    assert (args.samples_per_rev, args.window_revs, args.hop_revs, args.max_order,
+            args.input_revs) == (order.samples_per_rev, order.window_revs, order.hop_revs,
+                                 order.max_order, order.input_revs)
     assert (args.seed, args.device, args.threads, args.split_set) == (0, "cpu", 1, None)
 
 

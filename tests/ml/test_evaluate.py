@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import shutil
 
+import numpy as np
 import pytest
 
 from datagen.errors import ParameterError
@@ -28,7 +29,10 @@ def snapshot(folder):
 def test_evaluate_writes_the_metrics_file(run_copy, dataset):
     returned = evaluate(run_copy, dataset, split="test")
     written = json.loads((run_copy / "metrics-test.json").read_text())
+    predictions, probabilities = returned.pop("predictions"), returned.pop("probabilities")
     assert written == returned
+    assert probabilities.shape == (16, 3) and (predictions == probabilities.argmax(axis=1)).all()
+    assert np.allclose(probabilities.sum(axis=1), 1.0)
     assert set(written) == KEYS
     assert written["split"] == "test" and written["model"] == "cnn"
     assert sum(map(sum, written["confusion_matrix"])) == written["n_samples"] == 16

@@ -11,7 +11,7 @@ from datagen.errors import ParameterError
 from ml.data import Normalization, SpectrogramTransform, dataset_hash, open_data
 from ml.model import SeverityCNN
 from ml.train import Hyperparameters, predict, train
-from tests.ml.conftest import TRAIN_EPOCHS, make_dataset
+from tests.ml.conftest import TIME, TRAIN_EPOCHS, make_dataset
 
 TWO_EPOCHS = Hyperparameters(epochs=TRAIN_EPOCHS)
 
@@ -47,19 +47,21 @@ def test_model_loads_with_weights_only(trained_run):
 
 
 def test_training_twice_gives_identical_history(dataset, trained_run, tmp_path):
-    train(dataset, tmp_path / "again", hyperparameters=TWO_EPOCHS, progress=False)
+    train(dataset, tmp_path / "again", transform=TIME, hyperparameters=TWO_EPOCHS, progress=False)
     again = tmp_path / "again"
     assert (again / "history.json").read_bytes() == (trained_run / "history.json").read_bytes()
     for key, value in load_model(trained_run).state_dict().items():
         assert torch.equal(value, load_model(again).state_dict()[key]), key
-    train(dataset, tmp_path / "seed1", hyperparameters=TWO_EPOCHS, seed=1, progress=False)
+    train(dataset, tmp_path / "seed1", transform=TIME,
+          hyperparameters=TWO_EPOCHS, seed=1, progress=False)
     assert (tmp_path / "seed1" / "history.json").read_bytes() != (
         trained_run / "history.json").read_bytes()
 
 
 def test_test_split_does_not_reach_training(trained_run, tmp_path):
     louder_test = make_dataset(tmp_path / "data", gain={"test": 5.0})
-    train(louder_test, tmp_path / "run", hyperparameters=TWO_EPOCHS, progress=False)
+    train(louder_test, tmp_path / "run", transform=TIME,
+          hyperparameters=TWO_EPOCHS, progress=False)
     assert (tmp_path / "run" / "history.json").read_bytes() == (
         trained_run / "history.json").read_bytes()
     assert (tmp_path / "run" / "normalization.json").read_bytes() == (
@@ -70,7 +72,8 @@ def test_training_restores_global_torch_state(dataset, tmp_path):
     torch.manual_seed(123)
     rng_before = torch.random.get_rng_state()
     threads, deterministic = torch.get_num_threads(), torch.are_deterministic_algorithms_enabled()
-    train(dataset, tmp_path / "run", hyperparameters=Hyperparameters(epochs=1), threads=2,
+    train(dataset, tmp_path / "run", transform=TIME,
+          hyperparameters=Hyperparameters(epochs=1), threads=2,
           progress=False)
     assert torch.equal(torch.random.get_rng_state(), rng_before)
     assert torch.get_num_threads() == threads
@@ -80,15 +83,17 @@ def test_training_restores_global_torch_state(dataset, tmp_path):
 def test_existing_run_is_not_overwritten(trained_run, other_dataset, tmp_path):
     before = {p.name: p.read_bytes() for p in trained_run.iterdir() if p.is_file()}
     with pytest.raises(ParameterError, match="holds a cnn run on dataset .*--overwrite"):
-        train(other_dataset, trained_run, hyperparameters=TWO_EPOCHS, progress=False)
+        train(other_dataset, trained_run, transform=TIME,
+              hyperparameters=TWO_EPOCHS, progress=False)
     assert {p.name: p.read_bytes() for p in trained_run.iterdir() if p.is_file()} == before
 
 
 def test_overwrite_replaces_the_run_and_drops_its_metrics(dataset, other_dataset, tmp_path):
     run = tmp_path / "run"
-    train(dataset, run, hyperparameters=Hyperparameters(epochs=1), progress=False)
+    train(dataset, run, transform=TIME, hyperparameters=Hyperparameters(epochs=1), progress=False)
     (run / "metrics-test.json").write_text("{}")
-    train(other_dataset, run, hyperparameters=Hyperparameters(epochs=1), overwrite=True,
+    train(other_dataset, run, transform=TIME,
+          hyperparameters=Hyperparameters(epochs=1), overwrite=True,
           progress=False)
     assert json.loads((run / "run.json").read_text())["dataset_hash"] == dataset_hash(other_dataset)
     assert not (run / "metrics-test.json").exists()
@@ -102,7 +107,8 @@ def test_overwrite_replaces_the_run_and_drops_its_metrics(dataset, other_dataset
 ])
 def test_bad_settings_are_refused_before_writing(dataset, tmp_path, kwargs, match):
     with pytest.raises(ParameterError, match=match):
-        train(dataset, tmp_path / "run", hyperparameters=TWO_EPOCHS, progress=False, **kwargs)
+        train(dataset, tmp_path / "run", transform=TIME,
+              hyperparameters=TWO_EPOCHS, progress=False, **kwargs)
     assert not (tmp_path / "run" / "run.json").exists()
 
 
@@ -115,7 +121,7 @@ def test_hyperparameters_are_checked():
 
 def test_early_stopping_keeps_the_best_validation_epoch(dataset, tmp_path):
     hp = Hyperparameters(epochs=10, patience=2, learning_rate=1e-2)
-    train(dataset, tmp_path / "run", hyperparameters=hp, progress=False)
+    train(dataset, tmp_path / "run", transform=TIME, hyperparameters=hp, progress=False)
     history = json.loads((tmp_path / "run" / "history.json").read_text())
     assert history["stopped_early"]
     assert len(history["epochs"]) == history["best_epoch"] + hp.patience
