@@ -2,7 +2,8 @@
 
 A built dataset is read through :func:`datagen.dataset.reader.open_dataset`. One channel of every row
 is turned into a log-amplitude short-time spectrum with :func:`torch.stft` (periodic Hann
-window) once, and cached under ``<cache_dir>/<key>/`` where ``key`` hashes the dataset's
+window), or with :class:`ml.order_input.OrderSpectrogramTransform` into an order spectrogram
+(rows of fewer revolutions padded with NaN frames), once, and cached under ``<cache_dir>/<key>/`` where ``key`` hashes the dataset's
 content hash and the transform; later runs memory-map the cache. Rows are assigned to splits
 by the ``split`` column or by a named split set, ``DATA/splits/<name>.json``, that lists
 specimen ids per split. Each frequency bin is standardised with a mean and standard deviation
