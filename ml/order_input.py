@@ -220,13 +220,17 @@ class OrderSpectrogramTransform:
         return 1 + (points - length) // hop if points >= length else 0
 
 
-INPUTS = {"time": SpectrogramTransform, "order": OrderSpectrogramTransform}
-"""Transform class per ``--input`` kind."""
+INPUTS = ("time", "order", "synchronous")
+"""The ``--input`` kinds."""
 
 
-def transform_from_run(info: dict) -> SpectrogramTransform | OrderSpectrogramTransform:
+def transform_from_run(info: dict):
     """The transform a ``run.json`` document records (runs without ``input`` are ``time``)."""
+    from ml.sync_input import SynchronousSpectrogramTransform  # it imports this module
+
     kind = info.get("input", "time")
-    if kind not in INPUTS:
+    classes = {"time": SpectrogramTransform, "order": OrderSpectrogramTransform,
+               "synchronous": SynchronousSpectrogramTransform}
+    if kind not in classes:
         raise ParameterError("input", kind, f"one of {list(INPUTS)}")
-    return INPUTS[kind](**info["transform"])
+    return classes[kind](**info["transform"])

@@ -41,6 +41,7 @@ from datagen.errors import ParameterError, require_int, require_range
 from datagen.dataset.files import atomic_write_bytes, atomic_write_text
 from ml.data import SpectrogramDataset, SpectrogramTransform, open_data
 from ml.order_input import OrderSpectrogramTransform
+from ml.sync_input import SynchronousSpectrogramTransform
 from ml.metrics import pyplot, save_png
 from ml.model import SeverityCNN, count_parameters
 
@@ -165,9 +166,11 @@ def train(
     out = Path(out)
     require_int("seed", seed, 0)
     check_device(device)
-    if not isinstance(transform, (SpectrogramTransform, OrderSpectrogramTransform)):
+    if not isinstance(transform, (SpectrogramTransform, OrderSpectrogramTransform,
+                                  SynchronousSpectrogramTransform)):
         raise ParameterError("transform", type(transform).__name__,
-                             "a SpectrogramTransform or an OrderSpectrogramTransform")
+                             "a SpectrogramTransform, OrderSpectrogramTransform or "
+                             "SynchronousSpectrogramTransform")
     check_run_folder(out, overwrite=overwrite)
     init_seed, order_seed, dropout_seed, crop_seed = (
         int(s) for s in np.random.SeedSequence(seed).generate_state(4))

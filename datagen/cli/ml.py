@@ -13,11 +13,17 @@ from pathlib import Path
 def _train(args: argparse.Namespace) -> int:
     from ml.data import SpectrogramTransform
     from ml.order_input import OrderSpectrogramTransform
+    from ml.sync_input import SynchronousSpectrogramTransform
     from ml.train import Hyperparameters, train
 
     if args.input == "time":
         transform = SpectrogramTransform(channel=args.channel, window_s=args.window_s,
                                          hop_s=args.hop_s)
+    elif args.input == "synchronous":
+        transform = SynchronousSpectrogramTransform(
+            channel=args.channel, samples_per_rev=args.samples_per_rev,
+            frame_revs=args.frame_revs, hop_revs=args.angle_hop_revs, max_order=args.max_order,
+            mesh_order=args.mesh_order, parts=args.parts)
     else:
         transform = OrderSpectrogramTransform(
             channel=args.channel, samples_per_rev=args.samples_per_rev,
@@ -78,9 +84,9 @@ def add_ml_commands(sub) -> None:
     p.add_argument("--patience", type=int, default=8, help="epochs without a lower validation loss")
     p.add_argument("--schedule", choices=["constant", "onecycle"], default="onecycle",
                    help="learning-rate schedule (one cycle peaks at --lr)")
-    p.add_argument("--input", choices=["time", "order"], default="order",
-                   help="order spectrogram on the speed_hz channel (default), or time-frequency "
-                        "STFT")
+    p.add_argument("--input", choices=["time", "order", "synchronous"], default="order",
+                   help="order spectrogram on the speed_hz channel (default), angle spectrogram "
+                        "of the time-synchronous average (synchronous), or time-frequency STFT")
     g = p.add_argument_group("--input time")
     g.add_argument("--window-s", type=float, default=0.0256, help="STFT frame length in seconds")
     g.add_argument("--hop-s", type=float, default=0.0128, help="STFT hop in seconds")
@@ -93,6 +99,15 @@ def add_ml_commands(sub) -> None:
     g.add_argument("--input-revs", type=float, default=8.0,
                    help="revolutions per input (a random crop in training, the whole record "
                         "at evaluation)")
+    g = p.add_argument_group("--input synchronous (also --samples-per-rev, --max-order)")
+    g.add_argument("--frame-revs", type=float, default=0.125,
+                   help="frame length along the averaged revolution, in revolutions")
+    g.add_argument("--angle-hop-revs", type=float, default=0.03125,
+                   help="frame advance along the averaged revolution, in revolutions")
+    g.add_argument("--mesh-order", type=int, default=19,
+                   help="pinion teeth: orders removed from the residual")
+    g.add_argument("--parts", choices=["tsa", "residual", "both"], default="both",
+                   help="transform the average, its mesh residual, or both stacked")
     _add_common(p)
     _add_device(p)
     p.set_defaults(func=_train)
