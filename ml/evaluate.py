@@ -11,7 +11,7 @@ import torch
 from ml.data import Normalization, open_data
 from ml.metrics import compute_metrics, write_metrics
 from ml.model import SeverityCNN
-from ml.order_input import transform_from_run
+from ml.inputs import transform_from_run
 from ml.train import check_device, predict_proba, read_run, torch_settings
 
 __all__ = ["evaluate"]

@@ -34,7 +34,7 @@ from datagen.errors import ParameterError, require_int, require_range
 from ml.data import SPEED_CHANNEL, SpectrogramTransform
 from ml.model import MIN_FRAMES
 
-__all__ = ["INPUTS", "OrderSpectrogramTransform", "shaft_angle", "transform_from_run"]
+__all__ = ["AngleGridInput", "OrderSpectrogramTransform", "shaft_angle"]
 
 
 def shaft_angle(speed_hz: np.ndarray, fs_hz: float) -> np.ndarray:
@@ -51,8 +51,44 @@ def shaft_angle(speed_hz: np.ndarray, fs_hz: float) -> np.ndarray:
     return 2.0 * math.pi * cumulative_trapezoid(speed, dx=1.0 / fs_hz, axis=-1, initial=0.0)
 
 
+class AngleGridInput:
+    """What the angle-domain inputs share: the channels read, the grid checks, the run record.
+
+    A subclass is a frozen dataclass with the fields ``channel`` and ``samples_per_rev`` and a
+    class attribute ``input`` naming its ``--input`` kind.
+    """
+
+    input: ClassVar[str]
+
+    def _check_grid(self, *fractions: str) -> None:
+        """Refuse a bad channel or grid, or revolution fractions off the grid's points."""
+        if not isinstance(self.channel, str) or not self.channel:
+            raise ParameterError("channel", self.channel, "a channel name")
+        require_int("samples_per_rev", self.samples_per_rev, 8)
+        for name in fractions:
+            points = getattr(self, name) * self.samples_per_rev
+            if abs(points - round(points)) > 1e-9:
+                raise ParameterError(name, getattr(self, name),
+                                     f"a multiple of 1/samples_per_rev = 1/{self.samples_per_rev}")
+
+    @property
+    def channels(self) -> tuple[str, str]:
+        """Columns read per record: the vibration channel and the speed."""
+        return self.channel, SPEED_CHANNEL
+
+    def to_dict(self) -> dict[str, object]:
+        """The fields as a JSON-ready dict (``type(self)(**d)`` rebuilds it)."""
+        return asdict(self)
+
+    def cache_key(self, data_hash: str) -> str:
+        """Cache folder name: 24 hex digits of SHA-256 over the dataset hash, kind and fields."""
+        text = json.dumps({"dataset_hash": data_hash, "input": self.input,
+                           "transform": self.to_dict()}, sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()[:24]
+
+
 @dataclass(frozen=True, kw_only=True)
-class OrderSpectrogramTransform:
+class OrderSpectrogramTransform(AngleGridInput):
     """A vibration channel and its speed channel to a log-amplitude order spectrogram.
 
     The record is resampled to ``samples_per_rev`` points per pinion revolution on the angle
@@ -121,16 +157,9 @@ class OrderSpectrogramTransform:
     floor: float = 1e-6
 
     def __post_init__(self) -> None:
-        if not isinstance(self.channel, str) or not self.channel:
-            raise ParameterError("channel", self.channel, "a channel name")
-        require_int("samples_per_rev", self.samples_per_rev, 8)
         require_range("window_revs", self.window_revs, 0.0, low_open=True)
         require_range("hop_revs", self.hop_revs, 0.0, self.window_revs, low_open=True)
-        for name in ("window_revs", "hop_revs"):
-            points = getattr(self, name) * self.samples_per_rev
-            if abs(points - round(points)) > 1e-9:
-                raise ParameterError(name, getattr(self, name),
-                                     f"a multiple of 1/samples_per_rev = 1/{self.samples_per_rev}")
+        self._check_grid("window_revs", "hop_revs")
         require_range("max_order", self.max_order, 0.0, self.samples_per_rev / 2, low_open=True)
         require_range("input_revs", self.input_revs, self.window_revs)
         require_range("floor", self.floor, 0.0, low_open=True)
@@ -144,11 +173,6 @@ class OrderSpectrogramTransform:
                 "input_revs", self.input_revs,
                 f"long enough for {MIN_FRAMES} frames of {self.window_revs:g} revolutions "
                 f"every {self.hop_revs:g} (got {self.input_frames})")
-
-    @property
-    def channels(self) -> tuple[str, str]:
-        """Columns read per record: the vibration channel and the speed."""
-        return self.channel, SPEED_CHANNEL
 
     @property
     def frame_points(self) -> tuple[int, int]:
@@ -205,32 +229,6 @@ class OrderSpectrogramTransform:
             out[row, :, :spec.shape[1]] = spec
         return out
 
-    def to_dict(self) -> dict[str, object]:
-        """The fields as a JSON-ready dict (``OrderSpectrogramTransform(**d)`` rebuilds it)."""
-        return asdict(self)
-
-    def cache_key(self, data_hash: str) -> str:
-        """Cache folder name: 24 hex digits of SHA-256 over the dataset hash, kind and fields."""
-        text = json.dumps({"dataset_hash": data_hash, "input": self.input,
-                           "transform": self.to_dict()}, sort_keys=True)
-        return hashlib.sha256(text.encode()).hexdigest()[:24]
-
     def _frames(self, points: int) -> int:
         length, hop = self.frame_points
         return 1 + (points - length) // hop if points >= length else 0
-
-
-INPUTS = ("time", "order", "synchronous")
-"""The ``--input`` kinds."""
-
-
-def transform_from_run(info: dict):
-    """The transform a ``run.json`` document records (runs without ``input`` are ``time``)."""
-    from ml.sync_input import SynchronousSpectrogramTransform  # it imports this module
-
-    kind = info.get("input", "time")
-    classes = {"time": SpectrogramTransform, "order": OrderSpectrogramTransform,
-               "synchronous": SynchronousSpectrogramTransform}
-    if kind not in classes:
-        raise ParameterError("input", kind, f"one of {list(INPUTS)}")
-    return classes[kind](**info["transform"])

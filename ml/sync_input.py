@@ -17,10 +17,8 @@ References
 
 from __future__ import annotations
 
-import hashlib
-import json
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
@@ -29,7 +27,7 @@ from datagen.analysis.order_tracking import angular_resample, synchronous_averag
 from datagen.errors import ParameterError, require_int, require_range
 from ml.data import SPEED_CHANNEL
 from ml.model import MIN_FRAMES
-from ml.order_input import shaft_angle
+from ml.order_input import AngleGridInput, shaft_angle
 
 __all__ = ["PARTS", "SynchronousSpectrogramTransform", "mesh_residual"]
 
@@ -53,7 +51,7 @@ def mesh_residual(tsa: np.ndarray, mesh_order: int) -> np.ndarray:
 
 
 @dataclass(frozen=True, kw_only=True)
-class SynchronousSpectrogramTransform:
+class SynchronousSpectrogramTransform(AngleGridInput):
     """A vibration channel and its speed channel to the angle spectrogram of its TSA.
 
     The record is resampled to ``samples_per_rev`` points per pinion revolution (as
@@ -112,16 +110,9 @@ class SynchronousSpectrogramTransform:
     floor: float = 1e-6
 
     def __post_init__(self) -> None:
-        if not isinstance(self.channel, str) or not self.channel:
-            raise ParameterError("channel", self.channel, "a channel name")
-        require_int("samples_per_rev", self.samples_per_rev, 8)
         require_range("frame_revs", self.frame_revs, 0.0, 1.0, low_open=True)
         require_range("hop_revs", self.hop_revs, 0.0, self.frame_revs, low_open=True)
-        for name in ("frame_revs", "hop_revs"):
-            points = getattr(self, name) * self.samples_per_rev
-            if abs(points - round(points)) > 1e-9:
-                raise ParameterError(name, getattr(self, name),
-                                     f"a multiple of 1/samples_per_rev = 1/{self.samples_per_rev}")
+        self._check_grid("frame_revs", "hop_revs")
         frames = 1.0 / self.hop_revs
         if abs(frames - round(frames)) > 1e-9 or round(frames) < MIN_FRAMES:
             raise ParameterError("hop_revs", self.hop_revs,
@@ -134,11 +125,6 @@ class SynchronousSpectrogramTransform:
         if self.parts not in PARTS:
             raise ParameterError("parts", self.parts, f"one of {list(PARTS)}")
         require_range("floor", self.floor, 0.0, low_open=True)
-
-    @property
-    def channels(self) -> tuple[str, str]:
-        """Columns read per record: the vibration channel and the speed."""
-        return self.channel, SPEED_CHANNEL
 
     @property
     def frame_points(self) -> tuple[int, int]:
@@ -218,13 +204,3 @@ class SynchronousSpectrogramTransform:
         """Spectrograms ``(rows, n_bins, n_frames)`` of a batch of records."""
         return np.stack([self.record(x, speed, fs_hz)
                          for x, speed in zip(signals[self.channel], signals[SPEED_CHANNEL])])
-
-    def to_dict(self) -> dict[str, object]:
-        """The fields as a JSON-ready dict (``SynchronousSpectrogramTransform(**d)`` rebuilds it)."""
-        return asdict(self)
-
-    def cache_key(self, data_hash: str) -> str:
-        """Cache folder name: 24 hex digits of SHA-256 over the dataset hash, kind and fields."""
-        text = json.dumps({"dataset_hash": data_hash, "input": self.input,
-                           "transform": self.to_dict()}, sort_keys=True)
-        return hashlib.sha256(text.encode()).hexdigest()[:24]

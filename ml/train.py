@@ -41,7 +41,7 @@ from datagen.errors import ParameterError, require_int, require_range
 from datagen.dataset.files import atomic_write_bytes, atomic_write_text
 from ml.data import SpectrogramDataset, SpectrogramTransform, open_data
 from ml.order_input import OrderSpectrogramTransform
-from ml.sync_input import SynchronousSpectrogramTransform
+from ml.inputs import INPUTS
 from ml.metrics import pyplot, save_png
 from ml.model import SeverityCNN, count_parameters
 
@@ -166,11 +166,9 @@ def train(
     out = Path(out)
     require_int("seed", seed, 0)
     check_device(device)
-    if not isinstance(transform, (SpectrogramTransform, OrderSpectrogramTransform,
-                                  SynchronousSpectrogramTransform)):
+    if not isinstance(transform, tuple(INPUTS.values())):
         raise ParameterError("transform", type(transform).__name__,
-                             "a SpectrogramTransform, OrderSpectrogramTransform or "
-                             "SynchronousSpectrogramTransform")
+                             f"one of {[c.__name__ for c in INPUTS.values()]}")
     check_run_folder(out, overwrite=overwrite)
     init_seed, order_seed, dropout_seed, crop_seed = (
         int(s) for s in np.random.SeedSequence(seed).generate_state(4))

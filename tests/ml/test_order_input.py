@@ -13,7 +13,8 @@ from datagen.cli.app import main
 from datagen.errors import ParameterError
 from ml.data import SpectrogramTransform, dataset_hash, open_data
 from ml.evaluate import evaluate
-from ml.order_input import OrderSpectrogramTransform, shaft_angle, transform_from_run
+from ml.inputs import transform_from_run
+from ml.order_input import OrderSpectrogramTransform, shaft_angle
 from ml.train import Hyperparameters, predict_proba, random_crops, train
 from tests.ml.conftest import FS_HZ, N_SAMPLES
 

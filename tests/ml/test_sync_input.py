@@ -9,7 +9,8 @@ import pytest
 
 from datagen.errors import ParameterError
 from ml.evaluate import evaluate
-from ml.order_input import shaft_angle, transform_from_run
+from ml.inputs import transform_from_run
+from ml.order_input import shaft_angle
 from ml.sync_input import SynchronousSpectrogramTransform, mesh_residual
 from ml.train import Hyperparameters, train
 
