@@ -12,12 +12,26 @@ from pathlib import Path
 
 def _train(args: argparse.Namespace) -> int:
     from ml.data import SpectrogramTransform
+    from ml.order_input import OrderSpectrogramTransform
+    from ml.sync_input import SynchronousSpectrogramTransform
     from ml.train import Hyperparameters, train
 
-    transform = SpectrogramTransform(channel=args.channel, window_s=args.window_s,
-                                     hop_s=args.hop_s)
+    if args.input == "time":
+        transform = SpectrogramTransform(channel=args.channel, window_s=args.window_s,
+                                         hop_s=args.hop_s)
+    elif args.input == "synchronous":
+        transform = SynchronousSpectrogramTransform(
+            channel=args.channel, samples_per_rev=args.samples_per_rev,
+            frame_revs=args.frame_revs, hop_revs=args.angle_hop_revs, max_order=args.max_order,
+            mesh_order=args.mesh_order, parts=args.parts)
+    else:
+        transform = OrderSpectrogramTransform(
+            channel=args.channel, samples_per_rev=args.samples_per_rev,
+            window_revs=args.window_revs, hop_revs=args.hop_revs, max_order=args.max_order,
+            input_revs=args.input_revs)
     hyperparameters = Hyperparameters(epochs=args.epochs, batch_size=args.batch_size,
-                                      learning_rate=args.lr, patience=args.patience)
+                                      learning_rate=args.lr, patience=args.patience,
+                                      schedule=args.schedule)
     run = train(args.data, args.out, transform=transform, hyperparameters=hyperparameters,
                 seed=args.seed, split_set=args.split_set, device=args.device,
                 threads=args.threads, overwrite=args.overwrite)
@@ -58,17 +72,42 @@ def _add_device(p) -> None:
 
 def add_ml_commands(sub) -> None:
     """Register the ML subcommands on the ``datagen`` subparsers object ``sub``."""
-    p = sub.add_parser("train", help="train the severity CNN on a dataset's spectrograms")
+    p = sub.add_parser("train", help="train the severity CNN on a dataset's order (or "
+                                     "time-frequency) spectrograms")
     p.add_argument("data", type=Path, help="built dataset folder")
     p.add_argument("--out", type=Path, required=True, help="run folder to write")
-    p.add_argument("--epochs", type=int, default=30,
+    p.add_argument("--epochs", type=int, default=40,
                    help="most epochs (early stopping on validation)")
     p.add_argument("--seed", type=int, default=0, help="root seed of weights, data order, dropout")
     p.add_argument("--batch-size", type=int, default=32)
-    p.add_argument("--lr", type=float, default=1e-3, help="Adam learning rate")
+    p.add_argument("--lr", type=float, default=3e-3, help="Adam (peak) learning rate")
     p.add_argument("--patience", type=int, default=8, help="epochs without a lower validation loss")
-    p.add_argument("--window-s", type=float, default=0.0256, help="STFT frame length in seconds")
-    p.add_argument("--hop-s", type=float, default=0.0128, help="STFT hop in seconds")
+    p.add_argument("--schedule", choices=["constant", "onecycle"], default="onecycle",
+                   help="learning-rate schedule (one cycle peaks at --lr)")
+    p.add_argument("--input", choices=["time", "order", "synchronous"], default="order",
+                   help="order spectrogram on the speed_hz channel (default), angle spectrogram "
+                        "of the time-synchronous average (synchronous), or time-frequency STFT")
+    g = p.add_argument_group("--input time")
+    g.add_argument("--window-s", type=float, default=0.0256, help="STFT frame length in seconds")
+    g.add_argument("--hop-s", type=float, default=0.0128, help="STFT hop in seconds")
+    g = p.add_argument_group("--input order")
+    g.add_argument("--samples-per-rev", type=int, default=2048,
+                   help="angle-grid points per pinion revolution")
+    g.add_argument("--window-revs", type=float, default=2.0, help="frame length in revolutions")
+    g.add_argument("--hop-revs", type=float, default=0.5, help="frame advance in revolutions")
+    g.add_argument("--max-order", type=float, default=200.0, help="highest order kept")
+    g.add_argument("--input-revs", type=float, default=8.0,
+                   help="revolutions per input (a random crop in training, the whole record "
+                        "at evaluation)")
+    g = p.add_argument_group("--input synchronous (also --samples-per-rev, --max-order)")
+    g.add_argument("--frame-revs", type=float, default=0.125,
+                   help="frame length along the averaged revolution, in revolutions")
+    g.add_argument("--angle-hop-revs", type=float, default=0.03125,
+                   help="frame advance along the averaged revolution, in revolutions")
+    g.add_argument("--mesh-order", type=int, default=19,
+                   help="pinion teeth: orders removed from the residual")
+    g.add_argument("--parts", choices=["tsa", "residual", "both"], default="both",
+                   help="transform the average, its mesh residual, or both stacked")
     _add_common(p)
     _add_device(p)
     p.set_defaults(func=_train)
