@@ -67,7 +67,8 @@ def evaluate(
         probabilities, loss = predict_proba(model.to(device), dataset, device=device)
     predictions = probabilities.argmax(axis=1)
     metrics = compute_metrics(dataset.labels.numpy(), predictions,
-                              class_names=info["class_names"], metadata=dataset.metadata)
+                              class_names=info["class_names"], metadata=dataset.metadata,
+                              probabilities=probabilities)
     document = {"model": "cnn", "dataset_hash": info["dataset_hash"],
                 "split_set": info["split_set"], "loss": loss, **metrics}
     write_metrics(run, split, document)
