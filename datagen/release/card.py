@@ -32,7 +32,16 @@ METRIC_NAMES = {"accuracy": "accuracy", "balanced_accuracy": "balanced accuracy"
                 "macro_f1": "macro-F1", "healthy_auroc": "AUROC healthy/cracked",
                 "severity_spearman": "Spearman severity"}
 
-MODEL_NAMES = {"cnn": "spectrogram CNN", "indicators": "indicators",
+INPUT_WORDS = {
+    "time": "time-frequency spectrograms of the record",
+    "order": "order-domain spectrograms (the record resampled on the shaft angle; orders by "
+             "revolutions)",
+    "synchronous": "the angle spectrogram of the record's synchronous average and its mesh "
+                   "residual (orders by angle within the revolution)",
+}
+"""The CNN's input, in words, by ``--input`` kind."""
+
+MODEL_NAMES = {"cnn": "CNN", "indicators": "indicators",
                "majority": "majority class", "ceiling": "noise-free ceiling (indicators)"}
 
 COLUMN_DOCS = (
@@ -336,12 +345,18 @@ def _results_section(results: dict | None) -> str:
     return (
         "## Baseline results\n\n"
         f"Test-split scores, mean ± standard deviation (ddof 1) over seeds {seeds}; "
-        "`results.json` holds every run. Models: the spectrogram 1D-CNN "
-        f"(`ml.model.SeverityCNN`, {cnn['n_parameters']} parameters; Adam, at most "
-        f"{cnn['hyperparameters']['epochs']} epochs, weights of the epoch with the lowest "
-        "validation loss), a random forest on condition indicators (RMS, kurtosis, crest "
-        "factor, FM0, FM4, NA4, sideband energy after angular resampling on the exact speed), "
-        "and the majority class of train. Each fits on `train`, selects on `validation` only, "
+        "`results.json` holds every run. Models: the 1D-CNN "
+        f"(`ml.model.SeverityCNN`, {cnn['n_parameters']} parameters) on "
+        f"{INPUT_WORDS.get(cnn.get('input', 'time'), cnn.get('input'))}; Adam with a "
+        f"one-cycle learning rate, at most {cnn['hyperparameters']['epochs']} epochs, the "
+        "weights of the epoch with the lowest validation loss. The indicators: computed order "
+        "tracking on `speed_hz`, the synchronous average, its residual and difference signals "
+        "over every mesh harmonic in the order band, FM0, FM4, M6A, M8A, NA4, NB4, energy "
+        "ratio, sideband level factor, sideband energy ratio, per-tooth residual energy peak "
+        "and noise floors from the spread between revolutions, plus the mean speed and its "
+        "fluctuation from `speed_hz`; gradient boosting or a random forest, chosen on "
+        "validation per run from a fixed grid (`models.indicators.candidates`). The majority "
+        "class of train. Each fits on `train`, selects on `validation` only, "
         "and is scored once on `test`. The noise-free ceiling is the indicator model fitted "
         "and scored on the noise-free twin of the data (the same specimens, conditions and "
         "seeds, background noise off; rebuilt by the release, config hash "
@@ -357,10 +372,10 @@ def _results_section(results: dict | None) -> str:
         f"{timing['build']:.0f} s, baselines {timing['baselines']:.0f} s in "
         f"{results['environment']['jobs']} worker processes (indicators "
         f"{timing['indicators']:.0f} s; summed over the runs, CNN {timing['cnn']:.0f} s and "
-        f"forest with majority {timing['forest']:.0f} s; noise-free twin and ceiling "
+        f"indicators with majority {timing['forest']:.0f} s; noise-free twin and ceiling "
         f"{timing.get('ceiling', 0.0):.0f} s). Every run's folder is under "
         "`baselines/<split set>/` (`cnn-seed41/`: weights, normalisation, history, metrics; "
-        "`forest-seed41/`: the forest's and the majority class's metrics).")
+        "`forest-seed41/`: the indicator model's and the majority class's metrics).")
 
 
 def results_table(results: dict) -> str:
