@@ -31,7 +31,7 @@ from scipy.integrate import cumulative_trapezoid
 
 from datagen.analysis.order_tracking import angular_resample
 from datagen.errors import ParameterError, require_int, require_range
-from ml.data import SPEED_CHANNEL, SpectrogramTransform
+from ml.data import SPEED_CHANNEL
 from ml.model import MIN_FRAMES
 
 __all__ = ["AngleGridInput", "OrderSpectrogramTransform", "shaft_angle"]

@@ -63,9 +63,10 @@ class SynchronousSpectrogramTransform(AngleGridInput):
     ``k / frame_revs``, kept up to ``max_order`` as ``log(max(amplitude, floor))`` with each
     frame scaled by ``2 / sum(window)``.
 
-    Defaults: frames of 1/8 revolution (256 points, bins of 8 orders: 26 bins to order 200,
-    the band usable in every v1 record), a hop of 1/32 revolution (32 frames, 0.6 teeth of 19),
-    TSA and residual stacked (52 bins).
+    Defaults (chosen on benchmark v1 validation, iid split set): frames of 1/4 revolution (512
+    points, bins of 4 orders: 51 bins to order 200, the band usable in every v1 record; 1/8 and
+    1/2 revolution read worse), a hop of 1/32 revolution (32 frames, 0.6 teeth of 19), TSA and
+    residual stacked (102 bins; either alone reads far worse).
 
     Parameters
     ----------
@@ -95,13 +96,13 @@ class SynchronousSpectrogramTransform(AngleGridInput):
     --------
     >>> t = SynchronousSpectrogramTransform()
     >>> t.n_bins, t.n_frames
-    (52, 32)
+    (102, 32)
     """
 
     input: ClassVar[str] = "synchronous"
     channel: str = "accel_pinion_y"
     samples_per_rev: int = 2048
-    frame_revs: float = 0.125
+    frame_revs: float = 0.25
     hop_revs: float = 0.03125
     max_order: float = 200.0
     mesh_order: int = 19

@@ -39,9 +39,8 @@ from tqdm import tqdm
 import datagen
 from datagen.errors import ParameterError, require_int, require_range
 from datagen.dataset.files import atomic_write_bytes, atomic_write_text
-from ml.data import SpectrogramDataset, SpectrogramTransform, open_data
-from ml.order_input import OrderSpectrogramTransform
-from ml.inputs import INPUTS
+from ml.data import SpectrogramDataset, open_data
+from ml.inputs import INPUTS, Transform, default_transform
 from ml.metrics import pyplot, save_png
 from ml.model import SeverityCNN, count_parameters
 
@@ -124,7 +123,7 @@ def train(
     data: str | os.PathLike,
     out: str | os.PathLike,
     *,
-    transform: SpectrogramTransform | OrderSpectrogramTransform = OrderSpectrogramTransform(),
+    transform: Transform | None = None,
     hyperparameters: Hyperparameters = Hyperparameters(),
     seed: int = 0,
     split_set: str | None = None,
@@ -142,10 +141,12 @@ def train(
         Built dataset folder.
     out : path-like
         Run folder; refused if it already holds a run, unless ``overwrite``.
-    transform : SpectrogramTransform or OrderSpectrogramTransform
-        The input: a time-frequency STFT of the record, or an order spectrogram
+    transform : one of :data:`ml.inputs.INPUTS`, optional
+        The input: a time-frequency STFT of the record; an order spectrogram
         (:mod:`ml.order_input`), trained on random crops of ``input_revs`` revolutions and
-        evaluated on the whole record.
+        evaluated on the whole record; or the angle spectrogram of the record's synchronous
+        average (:mod:`ml.sync_input`), one fixed-size input per record. Default
+        :func:`ml.inputs.default_transform`.
     hyperparameters : Hyperparameters
         Optimisation and model settings.
     seed : int
@@ -164,6 +165,7 @@ def train(
         Spectrogram cache folder (default ``out/cache``); runs on one dataset may share one.
     """
     out = Path(out)
+    transform = default_transform() if transform is None else transform
     require_int("seed", seed, 0)
     check_device(device)
     if not isinstance(transform, tuple(INPUTS.values())):

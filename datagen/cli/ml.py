@@ -84,9 +84,9 @@ def add_ml_commands(sub) -> None:
     p.add_argument("--patience", type=int, default=8, help="epochs without a lower validation loss")
     p.add_argument("--schedule", choices=["constant", "onecycle"], default="onecycle",
                    help="learning-rate schedule (one cycle peaks at --lr)")
-    p.add_argument("--input", choices=["time", "order", "synchronous"], default="order",
-                   help="order spectrogram on the speed_hz channel (default), angle spectrogram "
-                        "of the time-synchronous average (synchronous), or time-frequency STFT")
+    p.add_argument("--input", choices=["time", "order", "synchronous"], default="synchronous",
+                   help="angle spectrogram of the time-synchronous average on the speed_hz "
+                        "channel (default), order spectrogram, or time-frequency STFT")
     g = p.add_argument_group("--input time")
     g.add_argument("--window-s", type=float, default=0.0256, help="STFT frame length in seconds")
     g.add_argument("--hop-s", type=float, default=0.0128, help="STFT hop in seconds")
@@ -100,7 +100,7 @@ def add_ml_commands(sub) -> None:
                    help="revolutions per input (a random crop in training, the whole record "
                         "at evaluation)")
     g = p.add_argument_group("--input synchronous (also --samples-per-rev, --max-order)")
-    g.add_argument("--frame-revs", type=float, default=0.125,
+    g.add_argument("--frame-revs", type=float, default=0.25,
                    help="frame length along the averaged revolution, in revolutions")
     g.add_argument("--angle-hop-revs", type=float, default=0.03125,
                    help="frame advance along the averaged revolution, in revolutions")

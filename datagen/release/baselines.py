@@ -1,8 +1,8 @@
 """The baselines of a release: CNN, indicator forest and majority class on every split set.
 
-For every split set and every seed (41, 42 and 43 by default) the release trains the
-order-spectrogram CNN (:func:`ml.train.train`, a fixed epoch budget, the epoch of lowest validation
-loss kept) and scores it once on ``test`` (:func:`ml.evaluate.evaluate`), and fits the random
+For every split set and every seed (41, 42 and 43 by default) the release trains the CNN on
+the default input of :func:`ml.train.train` (:func:`ml.inputs.default_transform`; a fixed epoch
+budget, the epoch of lowest validation loss kept) and scores it once on ``test`` (:func:`ml.evaluate.evaluate`), and fits the random
 forest on condition indicators and the majority class (:func:`ml.baselines.run_baselines`).
 The seed drives the CNN's weights, data order and dropout and the forest's ``random_state``;
 the majority class has no randomness, so its spread is 0. The spectrograms are computed once
@@ -102,7 +102,7 @@ def run_baselines(
 
     from ml.baselines import indicator_table
     from ml.data import open_data
-    from ml.order_input import OrderSpectrogramTransform
+    from ml.inputs import default_transform
 
     root = Path(root)
     log = log or (lambda message: None)
@@ -110,7 +110,7 @@ def run_baselines(
     features = indicator_table(open_dataset(root), channel=CHANNEL)
     indicators_s = time.perf_counter() - start
     log(f"indicators of {len(features)} records in {indicators_s:.1f} s")
-    open_data(root, transform=OrderSpectrogramTransform(channel=CHANNEL), cache_dir=cache_dir)
+    open_data(root, transform=default_transform(CHANNEL), cache_dir=cache_dir)
     tasks = [(name, kind, seed) for name in split_sets for kind in ("cnn", "forest")
              for seed in budget.seeds]
     calls = (delayed(_run_one)(str(root), name, kind, seed, budget, str(cache_dir),
@@ -149,12 +149,12 @@ def _run_one(root: str, split_set: str, kind: str, seed: int, budget: BaselineBu
     folder = Path(root) / BASELINE_DIR / split_set / f"{kind}-seed{seed}"
     if kind == "cnn":
         from ml.evaluate import evaluate
-        from ml.order_input import OrderSpectrogramTransform
+        from ml.inputs import default_transform
         from ml.train import Hyperparameters, train
 
         hyperparameters = Hyperparameters(epochs=budget.epochs, patience=budget.patience,
                                           batch_size=budget.batch_size)
-        run = train(root, folder, transform=OrderSpectrogramTransform(channel=CHANNEL),
+        run = train(root, folder, transform=default_transform(CHANNEL),
                     hyperparameters=hyperparameters, seed=seed,
                     split_set=split_set, threads=budget.threads, overwrite=True,
                     progress=False, cache_dir=cache_dir)

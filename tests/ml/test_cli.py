@@ -10,7 +10,9 @@ import pytest
 
 from datagen.cli.app import build_parser, main
 from ml.data import SpectrogramTransform
+from ml.inputs import DEFAULT_INPUT
 from ml.order_input import OrderSpectrogramTransform
+from ml.sync_input import SynchronousSpectrogramTransform
 from ml.train import Hyperparameters
 
 
@@ -59,6 +61,10 @@ def test_cli_defaults_match_the_library_defaults():
     assert (args.samples_per_rev, args.window_revs, args.hop_revs, args.max_order,
             args.input_revs) == (order.samples_per_rev, order.window_revs, order.hop_revs,
                                  order.max_order, order.input_revs)
+    sync = SynchronousSpectrogramTransform()
+    assert (args.frame_revs, args.angle_hop_revs, args.mesh_order, args.parts) == (
+        sync.frame_revs, sync.hop_revs, sync.mesh_order, sync.parts)
+    assert args.input == DEFAULT_INPUT
     assert (args.seed, args.device, args.threads, args.split_set) == (0, "cpu", 1, None)
 
 

@@ -38,7 +38,7 @@ def test_an_impulse_gives_the_largest_broadband_frame_at_its_angle(at_rev):
     t = SynchronousSpectrogramTransform(parts="residual")
     spec = np.exp(t.record(x, speed, FS))
     assert spec.shape == (t.n_bins, t.n_frames)
-    broadband = spec[5:].sum(axis=0)  # orders 40 and above
+    broadband = spec[round(40 * t.frame_revs):].sum(axis=0)  # orders 40 and above
     frame = int(broadband.argmax())
     # frame j's centre is at (j * hop + frame / 2) of a revolution
     centre = (frame * t.hop_revs + t.frame_revs / 2) % 1.0
@@ -137,6 +137,7 @@ def test_noise_floor_gives_a_signal_to_noise_ratio():
     np.testing.assert_allclose(t.record(10.0 * (tone + 0.1 * rng.normal(size=angle.size)),
                                         speed, FS)[:t.bins_per_part].mean(),
                                quiet[:t.bins_per_part].mean(), atol=0.1)
-    # more noise, lower ratio at the mesh order (bin 19 / 8 -> 2)
+    # more noise, lower ratio at the mesh order
+    mesh_bin = round(19 * t.frame_revs)
     noisy = t.record(tone + 1.0 * rng.normal(size=angle.size), speed, FS)
-    assert noisy[2].mean() < quiet[2].mean() - 1.5
+    assert noisy[mesh_bin].mean() < quiet[mesh_bin].mean() - 1.5
