@@ -65,7 +65,7 @@ def add_release_command(sub) -> None:
                    help="comma-separated seeds of every model (default: 41,42,43)")
     p.add_argument("--epochs", type=positive_int, default=40,
                    help="most CNN epochs per run (the lowest validation loss is kept)")
-    p.add_argument("--patience", type=positive_int, default=10,
+    p.add_argument("--patience", type=positive_int, default=40,
                    help="CNN epochs without a lower validation loss before stopping")
     p.add_argument("--threads", type=positive_int, default=1, help="torch threads per CNN run")
     p.add_argument("--cache-dir", type=Path,
