@@ -64,9 +64,14 @@ class SynchronousSpectrogramTransform(AngleGridInput):
     frame scaled by ``2 / sum(window)``.
 
     Defaults (chosen on benchmark v1 validation, iid split set): frames of 1/4 revolution (512
-    points, bins of 4 orders: 51 bins to order 200, the band usable in every v1 record; 1/8 and
-    1/2 revolution read worse), a hop of 1/32 revolution (32 frames, 0.6 teeth of 19), TSA and
-    residual stacked (102 bins; either alone reads far worse).
+    points, bins of 4 orders; 1/8 and 1/2 revolution read worse), orders to 400 (101 bins:
+    validation accuracy 0.785 and 0.799 at seeds 41 and 42 against 0.696 and 0.694 to order
+    200, and 0.761 to order 700, seed 41). Order 400 is 4-8 kHz at the 10-18 Hz shafts of v1's
+    slow regimes, so it holds the transfer path's 3-5 kHz resonance that the crack's impulse
+    rings; order 200 held it only at the fast shafts. At the fastest shafts (about 33 Hz)
+    orders above 0.4 fs / 33 Hz = 242 lie in the anti-aliasing filter's stopband or above the
+    record's Nyquist, and read the floor. A hop of 1/32 revolution (32 frames, 0.6 teeth of 19),
+    TSA and residual stacked (202 bins; either alone reads far worse).
 
     Parameters
     ----------
@@ -96,7 +101,7 @@ class SynchronousSpectrogramTransform(AngleGridInput):
     --------
     >>> t = SynchronousSpectrogramTransform()
     >>> t.n_bins, t.n_frames
-    (102, 32)
+    (202, 32)
     """
 
     input: ClassVar[str] = "synchronous"
@@ -104,7 +109,7 @@ class SynchronousSpectrogramTransform(AngleGridInput):
     samples_per_rev: int = 2048
     frame_revs: float = 0.25
     hop_revs: float = 0.03125
-    max_order: float = 200.0
+    max_order: float = 400.0
     mesh_order: int = 19
     parts: str = "both"
     noise_floor: bool = False

@@ -16,19 +16,21 @@ def _train(args: argparse.Namespace) -> int:
     from ml.sync_input import SynchronousSpectrogramTransform
     from ml.train import Hyperparameters, train
 
+    # --max-order is shared; without it each angle input keeps its own default
+    band = {} if args.max_order is None else {"max_order": args.max_order}
     if args.input == "time":
         transform = SpectrogramTransform(channel=args.channel, window_s=args.window_s,
                                          hop_s=args.hop_s)
     elif args.input == "synchronous":
         transform = SynchronousSpectrogramTransform(
             channel=args.channel, samples_per_rev=args.samples_per_rev,
-            frame_revs=args.frame_revs, hop_revs=args.angle_hop_revs, max_order=args.max_order,
-            mesh_order=args.mesh_order, parts=args.parts)
+            frame_revs=args.frame_revs, hop_revs=args.angle_hop_revs, mesh_order=args.mesh_order,
+            parts=args.parts, **band)
     else:
         transform = OrderSpectrogramTransform(
             channel=args.channel, samples_per_rev=args.samples_per_rev,
-            window_revs=args.window_revs, hop_revs=args.hop_revs, max_order=args.max_order,
-            input_revs=args.input_revs)
+            window_revs=args.window_revs, hop_revs=args.hop_revs, input_revs=args.input_revs,
+            **band)
     hyperparameters = Hyperparameters(epochs=args.epochs, batch_size=args.batch_size,
                                       learning_rate=args.lr, patience=args.patience,
                                       schedule=args.schedule)
@@ -95,7 +97,9 @@ def add_ml_commands(sub) -> None:
                    help="angle-grid points per pinion revolution")
     g.add_argument("--window-revs", type=float, default=2.0, help="frame length in revolutions")
     g.add_argument("--hop-revs", type=float, default=0.5, help="frame advance in revolutions")
-    g.add_argument("--max-order", type=float, default=200.0, help="highest order kept")
+    g.add_argument("--max-order", type=float, default=None,
+                   help="highest order kept (default: 200 for --input order, 400 for "
+                        "synchronous)")
     g.add_argument("--input-revs", type=float, default=8.0,
                    help="revolutions per input (a random crop in training, the whole record "
                         "at evaluation)")

@@ -58,9 +58,11 @@ def test_cli_defaults_match_the_library_defaults():
         hp.epochs, hp.batch_size, hp.learning_rate, hp.patience, hp.schedule)
     assert (args.channel, args.window_s, args.hop_s) == (
         transform.channel, transform.window_s, transform.hop_s)
-    assert (args.samples_per_rev, args.window_revs, args.hop_revs, args.max_order,
-            args.input_revs) == (order.samples_per_rev, order.window_revs, order.hop_revs,
-                                 order.max_order, order.input_revs)
+    assert (args.samples_per_rev, args.window_revs, args.hop_revs, args.input_revs) == (
+        order.samples_per_rev, order.window_revs, order.hop_revs, order.input_revs)
+    assert args.max_order is None  # each angle input keeps its own band
+    # ... which the help states
+    assert (order.max_order, SynchronousSpectrogramTransform().max_order) == (200.0, 400.0)
     sync = SynchronousSpectrogramTransform()
     assert (args.frame_revs, args.angle_hop_revs, args.mesh_order, args.parts) == (
         sync.frame_revs, sync.hop_revs, sync.mesh_order, sync.parts)
