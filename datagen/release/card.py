@@ -27,6 +27,7 @@ from datagen.dataset.plan import Plan
 from datagen.dataset.reader import open_dataset
 from datagen.dataset.scenario import CHANNEL_UNITS
 from datagen.dataset.splits import SplitSet
+from datagen.release.baselines import MODELS
 
 METRIC_NAMES = {"accuracy": "accuracy", "balanced_accuracy": "balanced accuracy",
                 "macro_f1": "macro-F1", "healthy_auroc": "AUROC healthy/cracked",
@@ -383,11 +384,10 @@ def results_table(results: dict) -> str:
     metrics = results["metrics"]
     lines = ["| split set | model | " + " | ".join(METRIC_NAMES[m] for m in metrics) + " |",
              "|---|---|" + "---|" * len(metrics)]
-    for split_set, models in results["summary"].items():
-        for model, scores in models.items():
-            cells = [_mean_std(scores[m]) for m in metrics]
-            lines.append(f"| {split_set} | {MODEL_NAMES.get(model, model)} | "
-                         + " | ".join(cells) + " |")
+    for split_set, model, scores in _summary_rows(results):
+        cells = [_mean_std(scores[m]) for m in metrics]
+        lines.append(f"| {split_set} | {MODEL_NAMES.get(model, model)} | "
+                     + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
@@ -402,13 +402,21 @@ def regime_table(results: dict) -> str:
         return ""
     lines = ["| split set | model | " + " | ".join(regimes) + " |",
              "|---|---|" + "---|" * len(regimes)]
-    for split_set, models in results["summary"].items():
-        for model, scores in models.items():
-            per = scores.get("per_regime", {})
-            cells = [f"{per[r]:.3f}" if r in per else "" for r in regimes]
-            lines.append(f"| {split_set} | {MODEL_NAMES.get(model, model)} | "
-                         + " | ".join(cells) + " |")
+    for split_set, model, scores in _summary_rows(results):
+        per = scores.get("per_regime", {})
+        cells = [f"{per[r]:.3f}" if r in per else "" for r in regimes]
+        lines.append(f"| {split_set} | {MODEL_NAMES.get(model, model)} | "
+                     + " | ".join(cells) + " |")
     return "\n".join(lines)
+
+
+def _summary_rows(results: dict):
+    """``(split set, model, scores)`` in release order (JSON files hold them sorted by name)."""
+    summary = results["summary"]
+    for split_set in results.get("split_sets", list(summary)):
+        models = summary.get(split_set, {})
+        for model in sorted(models, key=lambda m: MODELS.index(m) if m in MODELS else len(MODELS)):
+            yield split_set, model, models[model]
 
 
 def _mean_std(score: dict) -> str:
