@@ -74,7 +74,8 @@ def test_the_card_says_how_the_data_is_made_and_how_to_check_it(released):
                    "| `accel_pinion_y` | m/s^2 |", "## Split sets", "## Baseline results",
                    "## Intended uses", "## Known limits", "## Licence and versions",
                    "datagen release config.toml", "datagen verify DIR --regenerate 20",
-                   "| iid | spectrogram CNN |", "| severity_extrap | majority class |"):
+                   "| iid | CNN |", "| iid | indicators |", "| severity_extrap | majority class |",
+                   "This release has 0 such records of"):
         assert needle in body, needle
 
 
