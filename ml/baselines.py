@@ -19,7 +19,6 @@ the one of highest ``validation`` accuracy kept. A baseline run folder holds::
 
 from __future__ import annotations
 
-import math
 import os
 import platform
 from pathlib import Path
@@ -27,12 +26,12 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import sklearn
-from scipy.integrate import cumulative_trapezoid
 from sklearn.ensemble import HistGradientBoostingClassifier, RandomForestClassifier
 from tqdm import tqdm
 
 import datagen
 from datagen.analysis.indicators import condition_indicators
+from datagen.analysis.order_tracking import shaft_angle
 from datagen.errors import ParameterError, require_int
 from datagen.dataset.reader import Dataset, open_dataset
 from datagen.dataset.shards import read_shard
@@ -178,7 +177,7 @@ def indicator_table(dataset: Dataset, *, channel: str, progress: bool = False) -
     :func:`~datagen.analysis.indicators.condition_indicators` of ``channel`` and what a user
     reads off the speed channel, ``speed_mean_hz`` and ``speed_fluctuation`` (its standard
     deviation over its mean). No label or crack column enters. The shaft angle of each record
-    is ``2 pi * cumulative_trapezoid(speed_hz, dx=1/fs)``, in float64; ``mesh_order`` (the
+    is :func:`datagen.analysis.order_tracking.shaft_angle` of ``speed_hz``; ``mesh_order`` (the
     pinion tooth count) and ``fs_hz`` come from the file metadata.
     """
     fs_hz = float(dataset.file_metadata["fs_hz"])
@@ -188,9 +187,8 @@ def indicator_table(dataset: Dataset, *, channel: str, progress: bool = False) -
                disable=not progress)
     for entry in dataset.manifest.shards:
         signals = read_shard(dataset.root / entry.path, channels=(channel, SPEED_CHANNEL)).signals
-        speeds = signals[SPEED_CHANNEL].astype(np.float64)  # float32 sums drift in angle
-        angles = 2.0 * math.pi * cumulative_trapezoid(speeds, dx=1.0 / fs_hz, axis=1,
-                                                       initial=0.0)
+        speeds = signals[SPEED_CHANNEL].astype(np.float64)
+        angles = shaft_angle(speeds, fs_hz)
         for x, angle, speed in zip(signals[channel], angles, speeds):
             row = condition_indicators(x, fs_hz, angle, mesh_order=mesh_order)
             mean_speed = float(speed.mean())

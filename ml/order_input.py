@@ -27,28 +27,13 @@ from dataclasses import asdict, dataclass
 from typing import ClassVar
 
 import numpy as np
-from scipy.integrate import cumulative_trapezoid
 
-from datagen.analysis.order_tracking import angular_resample
+from datagen.analysis.order_tracking import angular_resample, shaft_angle
 from datagen.errors import ParameterError, require_int, require_range
 from ml.data import SPEED_CHANNEL
 from ml.model import MIN_FRAMES
 
 __all__ = ["AngleGridInput", "OrderSpectrogramTransform", "shaft_angle"]
-
-
-def shaft_angle(speed_hz: np.ndarray, fs_hz: float) -> np.ndarray:
-    """Shaft angle in rad, ``2 pi`` times the trapezoidal running integral of the speed (float64).
-
-    Works along the last axis, so one record ``(n,)`` or a batch ``(rows, n)``.
-
-    Examples
-    --------
-    >>> shaft_angle(np.full(5, 10.0), 10.0).round(4).tolist()
-    [0.0, 6.2832, 12.5664, 18.8496, 25.1327]
-    """
-    speed = np.asarray(speed_hz, dtype=np.float64)  # float32 sums drift in angle
-    return 2.0 * math.pi * cumulative_trapezoid(speed, dx=1.0 / fs_hz, axis=-1, initial=0.0)
 
 
 class AngleGridInput:

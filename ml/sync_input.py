@@ -23,11 +23,11 @@ from typing import ClassVar
 
 import numpy as np
 
-from datagen.analysis.order_tracking import angular_resample, synchronous_average
+from datagen.analysis.order_tracking import angular_resample, shaft_angle, synchronous_average
 from datagen.errors import ParameterError, require_int, require_range
 from ml.data import SPEED_CHANNEL
 from ml.model import MIN_FRAMES
-from ml.order_input import AngleGridInput, shaft_angle
+from ml.order_input import AngleGridInput
 
 __all__ = ["PARTS", "SynchronousSpectrogramTransform", "mesh_residual"]
 

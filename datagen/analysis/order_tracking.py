@@ -19,14 +19,29 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from scipy.integrate import cumulative_trapezoid
 from scipy.interpolate import CubicSpline
 
 from datagen.analysis._checks import as_angle_trace, as_signal, require_fs
 from datagen.errors import ParameterError, require_int
 
-__all__ = ["angular_resample", "synchronous_average"]
+__all__ = ["angular_resample", "shaft_angle", "synchronous_average"]
 
 TWO_PI = 2.0 * math.pi
+
+
+def shaft_angle(speed_hz: np.ndarray, fs_hz: float) -> np.ndarray:
+    """Shaft angle in rad, ``2 pi`` times the trapezoidal running integral of the speed (float64).
+
+    Works along the last axis, so one record ``(n,)`` or a batch ``(rows, n)``.
+
+    Examples
+    --------
+    >>> shaft_angle(np.full(5, 10.0), 10.0).round(4).tolist()
+    [0.0, 6.2832, 12.5664, 18.8496, 25.1327]
+    """
+    speed = np.asarray(speed_hz, dtype=np.float64)  # float32 sums drift in angle
+    return TWO_PI * cumulative_trapezoid(speed, dx=1.0 / fs_hz, axis=-1, initial=0.0)
 
 
 def angular_resample(

@@ -14,7 +14,8 @@ from datagen.errors import ParameterError
 from ml.data import SpectrogramTransform, dataset_hash, open_data
 from ml.evaluate import evaluate
 from ml.inputs import transform_from_run
-from ml.order_input import OrderSpectrogramTransform, shaft_angle
+from datagen.analysis.order_tracking import shaft_angle
+from ml.order_input import OrderSpectrogramTransform
 from ml.train import Hyperparameters, predict_proba, random_crops, train
 from tests.ml.conftest import FS_HZ, N_SAMPLES
 

@@ -10,7 +10,7 @@ import pytest
 from datagen.errors import ParameterError
 from ml.evaluate import evaluate
 from ml.inputs import transform_from_run
-from ml.order_input import shaft_angle
+from datagen.analysis.order_tracking import shaft_angle
 from ml.sync_input import SynchronousSpectrogramTransform, mesh_residual
 from ml.train import Hyperparameters, train
 
