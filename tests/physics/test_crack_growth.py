@@ -341,3 +341,20 @@ def test_bad_records_and_duty_are_named():
             call()
         assert err.value.name == name
     assert isinstance(life, Life)
+
+
+def test_a_heavy_segment_fractures_at_its_start_a_crack_grown_under_light_load():
+    light, heavy = DutySegment(cycles=2e4, pinion_torque_nm=250.0, speed_hz=20.0), \
+        DutySegment(cycles=10.0, pinion_torque_nm=800.0, speed_hz=20.0)
+    block = light.cycles + heavy.cycles
+    life = grow_crack(PAIR, DEFAULT_PARIS, initial_depth_m=0.1 * Q_MAX, angle_rad=NU,
+                      duty=[light, heavy])
+    k_ic = DEFAULT_PARIS.toughness_mpa_sqrt_m
+    assert life.failure_mode == "fracture" and life.failure_depth_m < Q_MAX
+    start = math.floor(life.failure_cycle / block) * block
+    assert life.failure_cycle == pytest.approx(start + light.cycles, rel=1e-14)  # a heavy start
+    assert stress_intensity_mpa_sqrt_m(PAIR, life.failure_depth_m, NU, 800.0) > k_ic
+    before = life.depth_m(start)  # the end of the previous heavy segment
+    assert stress_intensity_mpa_sqrt_m(PAIR, before, NU, 800.0) < k_ic
+    assert stress_intensity_mpa_sqrt_m(PAIR, life.failure_depth_m, NU, 250.0) < k_ic
+    assert life.depth_m(life.failure_cycle * (1 - 1e-12)) <= life.failure_depth_m
