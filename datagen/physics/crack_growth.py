@@ -7,6 +7,9 @@ Paris-Erdogan law with a threshold [1]:
 
 dq/dN = C (Delta K)^m for Delta K >= Delta K_th, else 0.
 
+(K itself sees the projected depth a = q sin(nu); growing a instead of q at that rate would
+shorten every life by the factor sin(nu).)
+
 K_I is linear in the load, K = T k(q), and k increases with q (checked), so a segment of n cycles
 at torque T advances Phi(q) = int_{q_0}^{q} dq' / psi(q')^m, psi = k / k(q_max), by
 C (T k(q_max))^m n, or by nothing where T k(q) < Delta K_th at its start (a crack below threshold
@@ -161,6 +164,8 @@ def _within_block(edges: np.ndarray, fractions: np.ndarray, p: np.ndarray) -> np
 class Life:
     """One crack's life: depth and wall time against pinion cycles, up to failure.
 
+    Made by :func:`grow_crack`; ``path`` holds the growth history (:class:`GrowthPath`).
+
     Attributes
     ----------
     initial_depth_m, angle_rad : float
@@ -284,19 +289,20 @@ def grow_crack(
     """
     require_range("angle_rad", angle_rad, 0.0, math.pi / 2, low_open=True, high_open=True)
     q_max = RootCrack.max_depth_m(pair.pinion, angle_rad)
-    q0 = require_finite_depth(initial_depth_m, q_max)
+    q0 = _initial_depth(initial_depth_m, q_max)
     require_range("max_cycles", max_cycles, 0.0, low_open=True)
     if isinstance(duty, DutySegment) or len(duty) == 0 or not all(
             isinstance(s, DutySegment) for s in duty):
         raise ParameterError("duty", duty, "a non-empty sequence of DutySegment")
     k = intensity_per_torque(pair, angle_rad, geometry_factor)
-    integral = GrowthIntegral(k, q0, q_max, law.exponent)
+    integral = GrowthIntegral(k, q0, q_max, law.exponent,
+                              name="pair" if geometry_factor is None else "geometry_factor")
     torque = np.array([s.pinion_torque_nm for s in duty])
     cycles = np.array([s.cycles for s in duty])
     k0 = torque * float(k(q0))
-    if np.all(torque * integral.k_end < law.threshold_mpa_sqrt_m):
-        raise _max_cycles_error(max_cycles, duty, k0, law,
-                                "every segment stays below the threshold, so the crack never grows")
+    if np.all(k0 < law.threshold_mpa_sqrt_m):  # a crack that does not move stays below
+        raise _max_cycles_error(max_cycles, duty, k0, law, "every segment is below the threshold "
+                                "at the initial depth, so the crack never grows")
     rate = law.coefficient * (torque * integral.k_end) ** law.exponent  # dPhi / dN
     phi_on, phi_fail, mode_fail, q_fail = [], [], [], []
     for t in torque:
@@ -331,7 +337,7 @@ def grow_crack(
     return Life(q0, float(angle_rad), float(failure_cycle), mode, float(failure_depth), path=path)
 
 
-def require_finite_depth(initial_depth_m: float, q_max: float) -> float:
+def _initial_depth(initial_depth_m: float, q_max: float) -> float:
     """``initial_depth_m`` as a float in (0, q_max), else a ParameterError naming it."""
     return require_range("initial_depth_m", initial_depth_m, 0.0, q_max, low_open=True,
                          high_open=True, unit="m (0 < q_0 < q_max = h_b / sin(nu))")

@@ -262,12 +262,15 @@ def test_no_growth_in_a_segment_below_threshold():
 
 def test_all_segments_below_threshold_is_refused_naming_max_cycles():
     q0 = 0.1 * Q_MAX
-    duty = [DutySegment(cycles=1e4, pinion_torque_nm=t, speed_hz=20.0) for t in (20.0, 40.0)]
+    # 100 N m is above threshold at q_max but below at q_0: a crack that cannot start never grows
+    assert stress_intensity_mpa_sqrt_m(PAIR, Q_MAX, NU, 100.0) > DEFAULT_PARIS.threshold_mpa_sqrt_m
+    duty = [DutySegment(cycles=1e4, pinion_torque_nm=t, speed_hz=20.0) for t in (40.0, 100.0)]
     with pytest.raises(ParameterError) as err:
         grow_crack(PAIR, DEFAULT_PARIS, initial_depth_m=q0, angle_rad=NU, duty=duty)
     assert err.value.name == "max_cycles"
-    k = stress_intensity_mpa_sqrt_m(PAIR, q0, NU, 40.0)
-    assert f"{k:.4g}" in str(err.value) and "threshold" in str(err.value)
+    k = stress_intensity_mpa_sqrt_m(PAIR, q0, NU, 100.0)
+    assert k < DEFAULT_PARIS.threshold_mpa_sqrt_m
+    assert f"{k:.4g}" in str(err.value) and "never grows" in str(err.value)
 
 
 def test_life_beyond_max_cycles_is_refused():
