@@ -1,4 +1,4 @@
-"""ML subcommands of ``datagen`` (train, evaluate, baseline). Imports torch lazily.
+"""ML subcommands of ``datagen`` (train, evaluate, baseline, prognose). Imports torch lazily.
 
 Nothing here imports torch or scikit-learn at module level: ``datagen build`` loads this
 module to register the subcommands and must stay free of them.
@@ -66,6 +66,16 @@ def _baseline(args: argparse.Namespace) -> int:
     return 0
 
 
+def _prognose(args: argparse.Namespace) -> int:
+    from ml.prognostics import format_prognostics_table, run_prognostics
+
+    results = run_prognostics(args.data, args.out, channel=args.channel, seed=args.seed,
+                              progress=True)
+    print(format_prognostics_table(results))
+    print(f"wrote {args.out}")
+    return 0
+
+
 def _add_device(p) -> None:
     """--device and --threads, shared by train and evaluate."""
     p.add_argument("--device", choices=["cpu", "cuda"], default="cpu")
@@ -129,6 +139,15 @@ def add_ml_commands(sub) -> None:
     p.add_argument("--seed", type=int, default=0, help="random-forest seed")
     _add_common(p)
     p.set_defaults(func=_baseline)
+
+    p = sub.add_parser("prognose", help="causal remaining-useful-life baselines of a "
+                                        "run-to-failure (growth) dataset")
+    p.add_argument("data", type=Path, help="built growth dataset folder")
+    p.add_argument("--out", type=Path, required=True,
+                   help="folder to write (its feature cache is reused)")
+    p.add_argument("--seed", type=int, default=0, help="regressor seed")
+    p.add_argument("--channel", default="accel_pinion_y", help="vibration channel to use")
+    p.set_defaults(func=_prognose)
 
 
 def _add_common(p: argparse.ArgumentParser) -> None:

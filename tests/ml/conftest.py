@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -39,17 +40,20 @@ TIME = SpectrogramTransform()
 def make_dataset(
     root: Path, *, seed: int = 0, gain: dict[str, float] | None = None, shards_per_split: int = 1,
     channels: tuple[str, ...] = ("accel_pinion_y", "speed_hz"),
+    extra: Callable[[int, int], dict[str, object]] | None = None,
 ) -> Path:
     """Write the synthetic dataset to ``root`` and return it.
 
     ``gain`` scales the vibration of the named splits (to change one split's data only);
-    ``shards_per_split`` > 1 writes each split's rows, in reverse order, over several shards.
+    ``shards_per_split`` > 1 writes each split's rows, in reverse order, over several shards;
+    ``extra(specimen_id, record)`` gives more scalar columns of each row (the growth columns).
     """
     gain = gain or {}
     rows = []
     for specimen_id, (label, split) in enumerate(SPECIMENS):
         for record in range(RECORDS_PER_SPECIMEN):
-            rows.append(_record(seed, len(rows), specimen_id, label, split, gain.get(split, 1.0)))
+            rows.append(_record(seed, len(rows), specimen_id, label, split, gain.get(split, 1.0))
+                        | (extra(specimen_id, record) if extra else {}))
     metadata = {
         "config_hash": f"synthetic-{seed}", "generator_version": "test", "fs_hz": FS_HZ,
         "duration_s": N_SAMPLES / FS_HZ, "channels": list(channels),
