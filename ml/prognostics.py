@@ -208,10 +208,10 @@ def _life_figure(frame: pd.DataFrame, life):
     failure = float(frame["failure_cycle"].iloc[0])
     fig, ax = plt.subplots(figsize=(6.4, 4.2), constrained_layout=True)
     ax.fill_between(cycle, (1 - ALPHA) * true, (1 + ALPHA) * true, color="0.85",
-                    label=f"(1 +- {ALPHA}) true RUL")
+                    label=f"(1 ± {ALPHA}) true RUL")
     for sign in (-1, 1):
         ax.plot(cycle, true + sign * ALPHA * failure, ":", color="0.5",
-                label=f"+- {ALPHA} x failure cycle" if sign > 0 else None)
+                label=f"true RUL ± {ALPHA} failure cycle" if sign > 0 else None)
     ax.plot(cycle, true, "k-", lw=2, label="true RUL")
     for name in PREDICTORS:
         ax.plot(cycle, frame[name], ".-", label=name)

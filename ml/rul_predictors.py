@@ -15,12 +15,18 @@ table but ``specimen_id``, ``cycle`` and the feature columns. The predictors
   (:data:`DEGRADATION_MODELS`: ``g`` a power of the cycle or an exponential in it), extrapolated
   to the failure threshold: the median over the train lives of the same fit, to each whole
   life's out-of-fold HI, at its failure cycle. With fewer than :data:`MIN_RECORDS` records, or
-  no rising fit, it predicts ``mean_life``. The (source, model) pair of lowest validation RMSE
-  is kept;
-- ``regressor``: a gradient-boosting regressor of the RUL (or of ``log1p`` of it) on the
-  features of the record, its cycle, and the chosen HI with its running mean, running maximum
-  and least-squares slope over the life so far (out-of-fold HI on train); the candidate of
-  lowest validation RMSE is kept.
+  no rising fit, it predicts ``mean_life``; a crossing past the longest train life is taken
+  there. The (source, model, RUL cap) of lowest validation :data:`SELECTION_METRIC` is kept;
+- ``regressor``: a gradient-boosting regressor of the RUL (or of ``log1p`` of it), capped at
+  one of :data:`RUL_CAPS` (a piecewise-linear target), on the features of the record, its cycle,
+  and the chosen HI with its running mean, running maximum and least-squares slope over the
+  life so far (out-of-fold HI on train; the RUL is constrained not to rise with the HI and its
+  running mean and maximum); the (target, cap) of lowest validation :data:`SELECTION_METRIC`
+  is kept.
+
+A cap bounds what a predictor says early in a life, when the HI is still noise: the PHM08
+score (:mod:`ml.rul_metrics`) punishes a late prediction exponentially, and the early records
+of short lives are where uncapped predictors are late.
 
 Every regressor is seeded with ``seed`` and the folds are fixed, so the predictions are
 deterministic.
@@ -73,8 +79,16 @@ def fit_predictors(train: pd.DataFrame, validation: pd.DataFrame, features: list
     """Fit the :data:`PREDICTORS` on ``train``, choose among candidates on ``validation``.
 
     Returns ``predict(table) -> {predictor: RUL per row}`` and a description of the choices
-    (the constants, the HI source, model and threshold, the regressor, every candidate's
-    validation RMSE in cycles).
+    (the constants, the HI source, model, threshold and cap, the regressor's target and cap,
+    and every candidate's validation :data:`SELECTION_METRIC`).
+
+    References
+    ----------
+    F. O. Heimes, "Recurrent neural networks for remaining useful life estimation", Proc. Int.
+    Conf. on Prognostics and Health Management (PHM08), Denver, 2008 (the RUL target capped
+    at a constant early in life). J. Coble, J. W. Hines, "Identifying optimal prognostic
+    parameters from data: a genetic algorithms approach", Annual Conf. of the PHM Society,
+    2009 (monotonicity of a prognostic parameter, here the mean Spearman rho with cycle).
     """
     mean_rul = float(train["rul_cycles"].mean())
     lives = train.groupby(LIFE)["failure_cycle"].first()
