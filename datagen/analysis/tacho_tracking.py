@@ -26,18 +26,21 @@ largest pulse spacing (<= 1 / (N f_min) + 1/fs):
   .. math:: |\epsilon| \le q + \frac{h^2}{8} \max|\theta''|, \quad \theta'' = 2\pi \dot f;
 
 * cubic spline: the spline of the e_i is at most Lambda max|e_i|, Lambda the Lebesgue constant
-  of cubic spline interpolation at the knots (about 1.55 on uniform knots [4]_; 2 is used for
-  the slightly non-uniform pulse times), and the spline of theta errs by at most
-  5 h^4 max|theta''''| / 384 [5]_ (theta in C^4; a speed profile with a kink in the record
-  falls back to the h^2 term of the linear bound there), so
+  of cubic spline interpolation at the knots [4]_ (computed for not-a-knot splines on uniform
+  knots: 1.55 away from the ends, 1.97 in the end intervals; 2.5 is used, allowing for the
+  slightly non-uniform pulse times), and the spline of theta errs by at most
+  5 h^4 max|theta''''| / 384, the constant of the complete spline [5]_ taken for the
+  not-a-knot one (theta in C^4; a speed profile with a kink in the record falls back to the
+  h^2 term of the linear bound there), so
 
   .. math:: |\epsilon| \le \Lambda q + \frac{5 h^4}{384} \max|\theta''''|,
      \quad \theta'''' = 2\pi \dddot f;
 
 * extrapolation a distance s <= h beyond the end pulse b with slope omega_b: the error is
   e_b + s (omega_b - theta'(b)) + theta''(xi) s^2 / 2. The spline's slope errs by at most
-  Lambda_1 max|e_i| / h on the node errors (Lambda_1 = 3 is used; the measured factor is about
-  1) and by h^3 max|theta''''| / 24 on theta [5]_, so
+  Lambda_1 max|e_i| / h on the node errors (Lambda_1 = 8.62, the sum of |h l_i'(b)| of the
+  not-a-knot cardinal splines l_i on uniform knots, computed; one-sided quantisation errors
+  reach about 1) and by h^3 max|theta''''| / 24 on theta [5]_, so
 
   .. math:: |\epsilon| \le (1 + \Lambda_1) q + \frac{h^2}{2} \max|\theta''|
      + \frac{h^4}{24} \max|\theta''''|;
@@ -90,14 +93,14 @@ from datagen.analysis._checks import as_signal, require_fs
 from datagen.errors import ParameterError, require_int, require_range
 
 __all__ = [
-    "SPLINE_LEBESGUE", "SPLINE_SLOPE_GAIN", "angle_error_bound", "angle_from_pulses", "pulse_times_from_train",
-    "speed_from_pulses",
+    "SPLINE_LEBESGUE", "SPLINE_SLOPE_GAIN", "angle_error_bound", "angle_from_pulses",
+    "pulse_times_from_train", "speed_from_pulses",
 ]
 
 TWO_PI = 2.0 * math.pi
-SPLINE_LEBESGUE = 2.0
+SPLINE_LEBESGUE = 2.5
 """Bound used for the Lebesgue constant of cubic spline interpolation at the pulse times."""
-SPLINE_SLOPE_GAIN = 3.0
+SPLINE_SLOPE_GAIN = 8.62
 """Bound used for h times the spline's end slope per unit node error (Lambda_1)."""
 
 

@@ -103,8 +103,8 @@ class Tachometer:
         start = require_range("start_s", start_s, 0.0, unit="s")
         stop = require_range("stop_s", stop_s, start, low_open=True, unit="s")
         if self.jitter_s > 0.0 and not isinstance(rng, np.random.Generator):
-            raise ParameterError("rng", type(rng).__name__,
-                                 f"a numpy.random.Generator when jitter_s > 0 (is {self.jitter_s:g})")
+            raise ParameterError("rng", type(rng).__name__, "a numpy.random.Generator when "
+                                 f"jitter_s > 0 (is {self.jitter_s:g})")
         step = 2.0 * math.pi / self.pulses_per_rev
         first = math.ceil(float(profile.angle_rad(start)) / step) - 1  # one spare each side,
         last = math.ceil(float(profile.angle_rad(stop)) / step) + 1  # trimmed by time below
@@ -147,7 +147,7 @@ class Tachometer:
     ) -> np.ndarray:
         """:meth:`pulse_train` of the pulses of the record window, padded for the jitter.
 
-        Crossings in (t_0 - 1/fs - 8 sigma, t_last + 8 sigma) are drawn, so that pulses
+        Crossings in [t_0 - 1/fs - 8 sigma, t_last + 1/fs + 8 sigma) are drawn, so that pulses
         jittered into the record from outside are not missed.
         """
         sample_times = record_times(grid)

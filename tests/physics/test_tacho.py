@@ -58,8 +58,8 @@ def test_zero_jitter_angle_within_derived_bound(name, pulses_per_rev):
     inside = (t >= pulses[0]) & (t <= pulses[-1])
     bounds = {}
     for region, mask in (("interpolated", inside), ("extrapolated", ~inside)):
-        bound = angle_error_bound(pulses_per_rev=pulses_per_rev, fs_hz=FS, speed_range_hz=(low, high),
-                                  max_accel=accel, max_third=third,
+        bound = angle_error_bound(pulses_per_rev=pulses_per_rev, fs_hz=FS,
+                                  speed_range_hz=(low, high), max_accel=accel, max_third=third,
                                   extrapolated=region == "extrapolated")
         worst = error[mask].max()
         bounds[region] = (worst, bound)
@@ -103,7 +103,8 @@ def test_spline_that_overshoots_falls_back_to_linear_and_stays_increasing():
 @pytest.mark.parametrize("pulses_per_rev", [1, 60])
 def test_jitter_error_at_the_pulses_grows_as_omega_sigma(pulses_per_rev):
     """At the exact crossings the error is -omega delta, delta the jitter plus the sample delay
-    (uniform on [0, 1/fs), variance 1/(12 fs^2)): its spread is omega sqrt(sigma^2 + 1/(12 fs^2))."""
+    (uniform on [0, 1/fs), variance 1/(12 fs^2)): its spread is
+    omega sqrt(sigma^2 + 1/(12 fs^2))."""
     exact_times = Tachometer(pulses_per_rev=pulses_per_rev).pulse_times(
         SINE, TIMES[0], TIMES[-1] - 0.02, None)
     omega = TWO_PI * SINE.speed_hz(exact_times)
