@@ -69,12 +69,14 @@ def _config(args: argparse.Namespace) -> int:
 
 
 def _inspect(args: argparse.Namespace) -> int:
-    from datagen.dataset.inspection import plot, summary
+    from datagen.dataset.inspection import plot, plot_lives, summary
 
     root = _dataset_folder(args.dir)
     sys.stdout.write(summary(root))
     if args.plot:
         print(f"wrote {plot(root, args.plot)}")
+    if args.lives:
+        print(f"wrote {plot_lives(root, args.lives)}")
     return 0
 
 
@@ -157,6 +159,8 @@ def add_build_commands(sub) -> None:
     p = sub.add_parser("inspect", help="counts per split and class, size, config hash")
     p.add_argument("dir", type=Path, help="dataset folder")
     p.add_argument("--plot", type=Path, help="PNG of a signal and spectrogram per class")
+    p.add_argument("--lives", type=Path,
+                   help="PNG of crack depth against cycles for some lives ([growth] datasets)")
     p.set_defaults(func=_inspect)
 
     p = sub.add_parser("verify", help="re-hash every shard against the manifest")

@@ -44,6 +44,7 @@ from datagen.errors import ParameterError
 from datagen.dataset.plan import Plan, ShardTask, make_plan
 from datagen.physics.simulation import simulate
 from datagen.physics.geometry import GearPair
+from datagen.dataset.life import GROWTH_COLUMNS
 from datagen.dataset.scenario import (
     CHANNEL_UNITS,
     acquisition_chain,
@@ -52,6 +53,7 @@ from datagen.dataset.scenario import (
     physics_scenario,
     record,
     sample_grid,
+    sample_label,
 )
 from datagen.dataset.files import atomic_write_text
 from datagen.dataset.manifest import MANIFEST_NAME, ManifestEntry, read_manifest, write_manifest
@@ -71,15 +73,23 @@ COLUMNS = {
 """Scalar columns of every row and their dtypes, in file order."""
 REGIME_COLUMN = "regime"
 """Column of the regime name, after ``snr_db``; only in datasets whose config has regimes."""
+GROWTH_DTYPES = {"cycle": np.float64, "life_fraction": np.float64, "rul_cycles": np.float64,
+                 "failure_cycle": np.float64, "failure_mode": str, "hours": np.float64}
+"""Columns of the life (:data:`datagen.dataset.life.GROWTH_COLUMNS`), after ``crack_angle_rad``;
+only in datasets whose config has ``[growth]``."""
 
 
 def columns_of(config: Config) -> dict[str, type]:
-    """The scalar columns of ``config``'s rows: :data:`COLUMNS`, with ``regime`` if it has any."""
-    if not config.regimes:
-        return dict(COLUMNS)
+    """The scalar columns of ``config``'s rows: :data:`COLUMNS`, with ``regime`` if it has any
+    and the life columns with ``[growth]``."""
     items = list(COLUMNS.items())
-    at = list(COLUMNS).index("snr_db") + 1
-    return dict(items[:at] + [(REGIME_COLUMN, str)] + items[at:])
+    if config.regimes:
+        at = list(COLUMNS).index("snr_db") + 1
+        items = items[:at] + [(REGIME_COLUMN, str)] + items[at:]
+    if config.growth.enabled:
+        at = [name for name, _ in items].index("crack_angle_rad") + 1
+        items = items[:at] + [(name, GROWTH_DTYPES[name]) for name in GROWTH_COLUMNS] + items[at:]
+    return dict(items)
 
 
 _THREAD_ENV = {name: "1" for name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS",
@@ -124,7 +134,8 @@ class ShardJob:
 class SampleRenderer:
     """Turns sample ids into rows and signals, reusing each specimen's mesh table.
 
-    Samples of one specimen should come together: only the last specimen's table is kept.
+    Samples of one specimen should come together: only the last specimen's table is kept (a
+    record of a life, with its own depth, builds its own).
     ``simulate_s`` and ``noise_s`` accumulate the time spent in the physics (tables included)
     and in the sensor.
     """
@@ -144,10 +155,11 @@ class SampleRenderer:
         start = time.perf_counter()
         if self._specimen is None or self._specimen.specimen_id != specimen_id_:
             self._specimen = draw_specimen(self.config, specimen_id=specimen_id_)
-            self._table = self._specimen.mesh_table()
+            self._table = None if self._specimen.life else self._specimen.mesh_table()
         specimen = self._specimen
         sample = draw_sample(self.config, specimen, index=index)
-        response = simulate(physics_scenario(specimen, sample, self._table), self.grid,
+        table = self._table or specimen.mesh_table(sample.crack)
+        response = simulate(physics_scenario(specimen, sample, table), self.grid,
                             outputs=self.config.signal.channels,
                             acquisition=acquisition_chain(self.config),
                             max_step_s=self.config.signal.max_step_s)
@@ -155,10 +167,13 @@ class SampleRenderer:
         signals = record(self.config, specimen, sample, response)
         self.simulate_s += middle - start
         self.noise_s += time.perf_counter() - middle
+        label = sample_label(self.config, specimen, sample)
+        crack = sample.crack or specimen.crack
         row = {
             "sample_id": sample.sample_id, "specimen_id": specimen.specimen_id, "split": split,
-            "label": specimen.label, "label_name": self.config.classes[specimen.label].name,
-            "crack_depth_m": specimen.crack_depth_m, "crack_ratio": specimen.crack_ratio,
+            "label": label, "label_name": self.config.classes[label].name,
+            "crack_depth_m": 0.0 if crack is None else crack.depth_m,
+            "crack_ratio": 0.0 if crack is None else crack.ratio(specimen.pair.pinion),
             "crack_angle_rad": specimen.crack_angle_rad,
             "accuracy_grade": specimen.accuracy_grade, "profile": sample.profile_kind,
             "mean_speed_hz": sample.mean_speed_hz, "fluctuation": sample.fluctuation,
@@ -170,8 +185,9 @@ class SampleRenderer:
         }
         if specimen.regime is not None:
             row[REGIME_COLUMN] = self.config.regimes[specimen.regime].name
-            row = {name: row[name] for name in self._columns}
-        return row, signals
+        if sample.point is not None:
+            row.update(sample.point.columns(specimen.life.life))
+        return {name: row[name] for name in self._columns}, signals
 
 
 def file_metadata(config: Config, digest: str) -> dict[str, object]:

@@ -153,7 +153,7 @@ def write_dataset_card(root: Path, plan: Plan, entries: list[ManifestEntry]) -> 
 def _card_body(plan: Plan, files: dict[str, list[str]], rows: int) -> str:
     config = plan.config
     sig = config.signal
-    per = config.dataset.samples_per_specimen
+    lives = config.growth.enabled
     lines = [
         f"# {config.dataset.name}",
         "",
@@ -162,18 +162,24 @@ def _card_body(plan: Plan, files: dict[str, list[str]], rows: int) -> str:
         f"{sig.duration_s:g} s at {sig.fs_hz:g} Hz; {len(config.classes)} classes; "
         f"{plan.n_specimens} specimens (gear pair instances), each in one split only.",
         "",
-        "| split | shards | samples | specimens per class |",
+        f"| split | shards | samples | {'lives' if lives else 'specimens per class'} |",
         "|---|---|---|---|",
     ]
     for split, paths in files.items():
         n = len(plan.specimens[split])
-        lines.append(f"| {split} | {len(paths)} | {n * per} | {n // len(config.classes)} |")
+        lines.append(f"| {split} | {len(paths)} | {int(plan.records[split].sum())} | "
+                     f"{n // config.specimen_groups} |")
     lines += ["", *class_table(config)]
+    if lives:
+        lines += ["", *growth_text(plan)]
     regime = ", `regime` (operating regime of the specimen)" if config.regimes else ""
     lines += [
         "",
         "Columns: `sample_id`, `specimen_id`, `split`, `label`, `label_name`, `crack_depth_m`, "
-        "`crack_ratio` (q / q_max), `crack_angle_rad` (NaN when healthy), `accuracy_grade` "
+        "`crack_ratio` (q / q_max), `crack_angle_rad` (NaN when healthy), "
+        + ("`cycle`, `life_fraction`, `rul_cycles`, `failure_cycle`, `failure_mode`, `hours` "
+           "(the record's point of its life), " if lives else "")
+        + "`accuracy_grade` "
         "(ISO 1328-1, 0: ideal gears), `profile` "
         "(constant, sinusoidal, ramp, random), `mean_speed_hz`, `fluctuation` (sinusoidal F, "
         "random standard deviation over the mean, ramp |end - start| / mean over the record, "
@@ -194,6 +200,39 @@ def _card_body(plan: Plan, files: dict[str, list[str]], rows: int) -> str:
         "`datagen verify DIR` re-hashes every shard.",
     ]
     return "\n".join(lines) + "\n"
+
+
+def growth_text(plan: Plan) -> list[str]:
+    """What a run-to-failure dataset's lives are, for its card."""
+    config = plan.config
+    g = config.growth
+    counts = np.concatenate(list(plan.records.values()))
+    dense = (f"; once a record finds q / q_max >= {g.dense_from_ratio:g}, every "
+             f"{g.record_interval_cycles / g.dense_factor:.6g}" if g.dense_factor > 1
+             and g.dense_from_ratio < 1 else "")
+    return [
+        "## Run-to-failure lives",
+        "",
+        f"Every specimen is one life: its pinion root crack starts at q0 / q_max drawn from "
+        f"`{g.initial_ratio.to_data()}` and grows by the Paris-Erdogan law dq/dN = C dK^m "
+        f"(C from `{g.paris_c.to_data()}` per specimen, m = {g.paris_m:g}; no growth below "
+        f"dK_th = {g.threshold_mpa_sqrt_m:g} MPa m^0.5), one load cycle per pinion revolution "
+        "(R = 0), with the mode-I stress intensity of an edge crack in the tooth's root section "
+        "under the single-tooth load (`datagen.physics.crack_growth`). The tooth fails when "
+        f"K_max reaches K_IC = {g.toughness_mpa_sqrt_m:g} MPa m^0.5 (`failure_mode` fracture) "
+        "or the crack reaches q_max, where the stiffness model ends (depth_limit): a life ending "
+        "at the depth limit ends where the model stops being valid, not at tooth loss.",
+        "",
+        f"The duty is a block of {g.duty_segments} segments per specimen (cycles from "
+        f"`{g.segment_cycles.to_data()}`, torque and mean speed from its `[operating]` table), "
+        f"repeated until failure. Records come every {g.record_interval_cycles:.6g} cycles from "
+        f"cycle 0 until failure{dense}: the schedule does not depend on the failure cycle, so "
+        "neither the spacing nor the number of records seen so far tells when a life ends. "
+        f"Lives have {counts.min()}-{counts.max()} records (mean {counts.mean():.1f}). Each is "
+        "taken in the duty segment running at its cycle, at its torque and speed, and labelled by "
+        "the class band its depth falls in. Split by life: no life has records on two sides.",
+        "",
+    ]
 
 
 def class_table(config: Config) -> list[str]:

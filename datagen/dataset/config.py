@@ -8,7 +8,7 @@ A config is a TOML file whose tables mirror the models below (``[dataset]``, ``[
 default. Keys that draw a value per specimen or per sample hold a *distribution*
 (:mod:`datagen.dataset.distributions`): a bare value or one of ``{ fixed = v }``,
 ``{ choice = [...] }`` (optional ``weights``), ``{ uniform = [low, high] }``,
-``{ log_uniform = [low, high] }``.
+``{ log_uniform = [low, high] }``, ``{ log_normal = [median, sigma] }``.
 
 Unknown keys and bad values raise :class:`ConfigError` naming the key path, the value and the
 allowed range, e.g. ``operating.sinusoidal.fluctuation: must be a distribution with support in
@@ -70,6 +70,7 @@ from datagen.dataset.config_tables import (
     CrackConfig,
     DatasetConfig,
     FORMATS,
+    GrowthConfig,
     NoiseConfig,
     OperatingConfig,
     OutputConfig,
@@ -108,6 +109,7 @@ class Config(Table):
     regimes: tuple[RegimeConfig, ...] = key(
         (), "operating regimes dealt to whole specimens; none: every sample draws from "
             "[operating] and [noise]")
+    growth: GrowthConfig = table(GrowthConfig, "run-to-failure lives")
     splits: SplitConfig = table(SplitConfig, "split fractions")
     output: OutputConfig = table(OutputConfig, "storage")
 
@@ -118,6 +120,7 @@ class Config(Table):
         _check_splits(self)
         _check_signal(self)
         _check_grades(self)
+        _check_growth(self)
         return self
 
     def conditions(self, regime: int | None = None) -> tuple[OperatingConfig, NoiseConfig]:
@@ -141,10 +144,16 @@ class Config(Table):
         return tuple(c.name for c in self.classes)
 
     @property
+    def specimen_groups(self) -> int:
+        """Groups of ``dataset.specimens_per_class`` specimens: one per class, or one group of
+        lives with ``[growth]`` (their records are labelled by depth, not by specimen)."""
+        return 1 if self.growth.enabled else len(self.classes)
+
+    @property
     def n_samples(self) -> int:
         """Samples in the whole dataset."""
         d = self.dataset
-        return len(self.classes) * d.specimens_per_class * d.samples_per_specimen
+        return self.specimen_groups * d.specimens_per_class * d.samples_per_specimen
 
 
 # --- cross-key checks ----------------------------------------------------------------------
@@ -252,6 +261,24 @@ def _check_grades(config: Config) -> None:
                           "or { choice = [...] }")
 
 
+def _check_growth(config: Config) -> None:
+    growth = config.growth
+    if not growth.enabled:
+        return
+    if config.crack.depth_unit != "ratio":
+        raise ConfigError("crack.depth_unit", config.crack.depth_unit,
+                          "ratio with [growth] (records are labelled by their q / q_max)")
+    if growth.threshold_mpa_sqrt_m >= growth.toughness_mpa_sqrt_m:
+        raise ConfigError("growth.threshold_mpa_sqrt_m", growth.threshold_mpa_sqrt_m,
+                          f"below growth.toughness_mpa_sqrt_m = {growth.toughness_mpa_sqrt_m:g} "
+                          "MPa m^0.5 (a crack must grow before it breaks the tooth)")
+    for prefix, op in _operating_tables(config):
+        if bounds(op.load_nm)[0] <= 0:
+            raise ConfigError(f"{prefix}load_nm", op.load_nm.to_data(),
+                              "a distribution with support above 0 N m (with [growth], the "
+                              "duty torque that grows the crack)")
+
+
 def _check_signal(config: Config) -> None:
     sig = config.signal
     if round(sig.duration_s * sig.fs_hz) < 2:
@@ -325,13 +352,15 @@ def load_config(path: str | Path | None = None) -> Config:
 def config_data(config: Config) -> dict:
     """The config as plain TOML-ready data (nested dicts, lists, str, float, int, bool).
 
-    A regime's unset override keys are left out, and so is an empty ``regimes`` array, so
-    configs without regimes keep the data (and the :func:`config_hash`) they had before regimes
-    existed.
+    A regime's unset override keys are left out, and so are an empty ``regimes`` array and a
+    ``[growth]`` table that is not enabled, so configs without them keep the data (and the
+    :func:`config_hash`) they had before they existed.
     """
     data = config.model_dump(mode="json", exclude_none=True)
     if not data["regimes"]:
         del data["regimes"]
+    if not config.growth.enabled:
+        del data["growth"]
     return data
 
 

@@ -29,6 +29,8 @@ from datagen.dataset.distributions import (
     Choice,
     Distribution,
     Fixed,
+    LogNormal,
+    LogUniform,
     Support,
     Uniform,
 )
@@ -63,7 +65,8 @@ class DatasetConfig(Table):
     specimens_per_class: Annotated[int, Integer(1, 1_000_000)] = key(
         3, "gear pairs (specimens) per class; each specimen lies in one split")
     samples_per_specimen: Annotated[int, Integer(1, 1_000_000)] = key(
-        4, "samples (operating conditions) per specimen")
+        4, "samples (operating conditions) per specimen; with [growth], the most records a "
+           "life may have")
 
 
 class SignalConfig(Table):
@@ -258,6 +261,50 @@ class RegimeConfig(Table):
         "none", "side of its specimens in the cross_speed split set")
     cross_snr: Annotated[str, OneOf(SPLIT_SIDES)] = key(
         "none", "side of its specimens in the cross_snr split set")
+
+
+class GrowthConfig(Table):
+    """Run-to-failure lives: the root crack of every specimen grows by fatigue, and its records
+    are taken along its life (:mod:`datagen.physics.crack_growth`).
+
+    Each specimen draws its Paris coefficient, its initial depth and a duty block of
+    ``duty_segments`` segments (cycles from ``segment_cycles``; torque and speed from the
+    ``load_nm`` and ``mean_speed_hz`` of its ``[operating]`` table), repeated until failure.
+    Records come every ``record_interval_cycles`` from cycle 0 until failure (more often past
+    ``dense_from_ratio``), a schedule that does not depend on the failure cycle, so lives have
+    different record counts. Each record is taken in the segment running at its cycle: its crack
+    depth, torque and mean speed are the life's there. The class bands label each record by its
+    depth; specimens are not grouped by class.
+    """
+
+    _path: ClassVar[str] = "growth."
+    enabled: Annotated[bool, Flag()] = key(
+        False, "run-to-failure lives (false: every specimen has one fixed crack)")
+    paris_c: Annotated[Distribution, Support(0.0, 1e-6, low_open=True)] = key(
+        LogNormal(median=6.9e-12, sigma=0.3),
+        "Paris coefficient C, (m/cycle) / (MPa m^0.5)^m, per specimen")
+    paris_m: Annotated[float, Real(0.0, 10.0, low_open=True)] = key(
+        3.0, "Paris exponent m")
+    threshold_mpa_sqrt_m: Annotated[float, Real(0.0, 100.0, unit="MPa m^0.5")] = key(
+        5.0, "threshold Delta K_th below which the crack does not grow (< toughness)")
+    toughness_mpa_sqrt_m: Annotated[float, Real(0.0, 500.0, low_open=True, unit="MPa m^0.5")] = (
+        key(80.0, "fracture toughness K_IC: the tooth breaks when K_max reaches it"))
+    initial_ratio: Annotated[Distribution, Support(0.0, 1.0, low_open=True)] = key(
+        Uniform(low=0.05, high=0.1), "initial crack depth q0 / q_max, per specimen (q_max = "
+                                     "h_b / sin nu, the stiffness model's limit)")
+    duty_segments: Annotated[int, Integer(1, 1000)] = key(
+        4, "segments of each specimen's duty block, repeated until failure")
+    segment_cycles: Annotated[Distribution, Support(1.0, 1e12, unit="cycles")] = key(
+        LogUniform(low=1e4, high=1e5), "pinion revolutions of each duty segment")
+    record_interval_cycles: Annotated[float, Real(1.0, 1e12, unit="cycles")] = key(
+        2e4, "pinion revolutions between records, from cycle 0 to failure; dataset."
+             "samples_per_specimen is the most records a life may have")
+    dense_from_ratio: Annotated[float, Real(0.0, 1.0, low_open=True)] = key(
+        1.0, "q / q_max from which records come dense_factor times as often (1: never)")
+    dense_factor: Annotated[int, Integer(1, 1000)] = key(
+        1, "how many times as often records come once the crack passes dense_from_ratio")
+    max_cycles: Annotated[float, Real(1.0, 1e15, unit="cycles")] = key(
+        1e10, "longest life; a specimen that would outlive it is a config error")
 
 
 class SplitConfig(Table):

@@ -6,9 +6,11 @@ In TOML a distribution is a bare value (fixed) or one inline table of
 - ``{ choice = [a, b, ...] }`` or ``{ choice = [a, b, ...], weights = [wa, wb, ...] }``
 - ``{ uniform = [low, high] }``
 - ``{ log_uniform = [low, high] }`` (low > 0; the logarithm is uniform)
+- ``{ log_normal = [median, sigma] }`` (median > 0, sigma >= 0: the natural logarithm is normal
+  with that median and standard deviation, truncated at 4 sigma)
 
-and it is parsed into :class:`Fixed`, :class:`Choice`, :class:`Uniform` or :class:`LogUniform`,
-each drawing with one call of the generator. :class:`Support` is the key kind of a numeric
+and it is parsed into :class:`Fixed`, :class:`Choice`, :class:`Uniform`, :class:`LogUniform` or
+:class:`LogNormal`, each drawing with one call of the generator. :class:`Support` is the key kind of a numeric
 distribution whose support lies in an interval, :class:`Categorical` the one of a distribution
 over names: pydantic validates the TOML shape (one tagged-union member per table), the kind
 checks the support and names the part of the value that is wrong.
@@ -35,10 +37,11 @@ from pydantic_core import core_schema as cs
 
 from datagen.dataset.config_keys import Interval, Key, distinct_names, fail, finite_number
 
-KINDS = ("fixed", "choice", "uniform", "log_uniform")
+KINDS = ("fixed", "choice", "uniform", "log_uniform", "log_normal")
 """The table keys that name a distribution."""
 SHAPES = ("one of { fixed = v }, { choice = [...] } (optional weights = [...]), "
-          "{ uniform = [low, high] }, { log_uniform = [low, high] }")
+          "{ uniform = [low, high] }, { log_uniform = [low, high] }, "
+          "{ log_normal = [median, sigma] }")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -126,7 +129,38 @@ class LogUniform:
         return {"log_uniform": [self.low, self.high]}
 
 
-Distribution = Fixed | Choice | Uniform | LogUniform
+@dataclass(frozen=True, kw_only=True)
+class LogNormal:
+    """Log-normal: ln(value) is normal with mean ln(``median``) and standard deviation ``sigma``,
+    truncated at :data:`LOG_NORMAL_TAIL` standard deviations (a draw beyond is set to the end,
+    probability 6e-5), so the support is a finite interval that range checks can hold.
+
+    The classic scatter model of fatigue-growth coefficients (Virkler, Hillberry & Goel, J. Eng.
+    Mater. Technol. 101 (1979) 148-153).
+    """
+
+    median: float
+    sigma: float
+
+    def sample(self, rng: np.random.Generator) -> float:
+        """Draw one value with one call of ``rng.standard_normal``."""
+        z = min(max(float(rng.standard_normal()), -LOG_NORMAL_TAIL), LOG_NORMAL_TAIL)
+        return float(self.median * math.exp(self.sigma * z))
+
+    @property
+    def support(self) -> tuple[float, float]:
+        """The truncation ends, median exp(-+4 sigma)."""
+        spread = math.exp(LOG_NORMAL_TAIL * self.sigma)
+        return (self.median / spread, self.median * spread)
+
+    def to_data(self) -> dict:
+        return {"log_normal": [self.median, self.sigma]}
+
+
+LOG_NORMAL_TAIL = 4.0
+"""Standard deviations at which :class:`LogNormal` is truncated."""
+
+Distribution = Fixed | Choice | Uniform | LogUniform | LogNormal
 
 
 def bounds(dist: Distribution) -> tuple[float, float]:
@@ -150,7 +184,8 @@ def _tag(value: object) -> str | None:
 
 
 def _as_data(value: object) -> object:
-    return value.to_data() if isinstance(value, (Fixed, Choice, Uniform, LogUniform)) else value
+    return value.to_data() if isinstance(value, (Fixed, Choice, Uniform, LogUniform, LogNormal)) \
+        else value
 
 
 def _ordered(pair: tuple[float, float]) -> tuple[float, float]:
@@ -163,6 +198,12 @@ def _positive(pair: tuple[float, float]) -> tuple[float, float]:
     if pair[0] <= 0:
         raise fail("interval", "low <= 0")
     return _ordered(pair)
+
+
+def _median_sigma(pair: tuple[float, float]) -> tuple[float, float]:
+    if pair[0] <= 0 or pair[1] < 0:
+        raise fail("interval", "median <= 0 or sigma < 0")
+    return pair
 
 
 def _check_weights(table: dict) -> dict:
@@ -196,7 +237,9 @@ def _distribution(data: object) -> Distribution:
                       weights=None if weights is None else tuple(weights))
     if "uniform" in data:
         return Uniform(low=data["uniform"][0], high=data["uniform"][1])
-    return LogUniform(low=data["log_uniform"][0], high=data["log_uniform"][1])
+    if "log_uniform" in data:
+        return LogUniform(low=data["log_uniform"][0], high=data["log_uniform"][1])
+    return LogNormal(median=data["log_normal"][0], sigma=data["log_normal"][1])
 
 
 def _union(members: dict[str, cs.CoreSchema], after) -> cs.CoreSchema:
@@ -247,7 +290,8 @@ class Support(Interval, Key):
         return {"number": number, "fixed": _table(fixed=number),
                 "choice": _choice(cs.list_schema(number, min_length=1)),
                 "uniform": _table(uniform=pair(number, _ordered)),
-                "log_uniform": _table(log_uniform=pair(positive, _positive))}
+                "log_uniform": _table(log_uniform=pair(positive, _positive)),
+                "log_normal": _table(log_normal=pair(finite_number(), _median_sigma))}
 
     def _inside(self, data: object) -> Distribution:
         dist = _distribution(data)
@@ -272,7 +316,8 @@ class Support(Interval, Key):
             return "", value, self.expected()
         texts = {"fixed": "a number", "choice": "a non-empty list of numbers",
                  "uniform": "[low, high] with low <= high",
-                 "log_uniform": "[low, high] with 0 < low <= high"}
+                 "log_uniform": "[low, high] with 0 < low <= high",
+                 "log_normal": "[median, sigma] with median > 0 and sigma >= 0"}
         if part in texts:
             return f".{part}", _value_of(value, part), texts[part]
         hint = f": {SHAPES}" if isinstance(value, dict) else ""
@@ -309,5 +354,6 @@ class Categorical(Key):
             return "", _value_of(value, "fixed"), names
         if part == "choice":
             return ".choice", _value_of(value, "choice"), names
-        shape = isinstance(value, dict) and _tag(value) not in ("uniform", "log_uniform")
+        shape = isinstance(value, dict) and _tag(value) not in ("uniform", "log_uniform",
+                                                                "log_normal")
         return "", value, self.expected() + (f": {SHAPES}" if shape else "")

@@ -1,4 +1,5 @@
-"""What a dataset folder holds, and example signals per class (``datagen inspect``).
+"""What a dataset folder holds, example signals per class, and the crack histories of some
+lives of a run-to-failure dataset (``datagen inspect``).
 
 Reads the folder through :func:`datagen.dataset.reader.open_dataset` (scalar columns only);
 the plot reads one row per class from its shard. (Named ``inspection``, not ``inspect``: a
@@ -15,8 +16,11 @@ import numpy as np
 import pandas as pd
 
 from datagen.analysis.spectra import spectrogram
+from datagen.dataset.config import load_config
 from datagen.dataset.reader import SHARD_COLUMN, Dataset, open_dataset
+from datagen.dataset.scenario import draw_specimen
 from datagen.dataset.shards import read_shard
+from datagen.errors import ParameterError
 
 
 def summary(root: str | os.PathLike) -> str:
@@ -37,10 +41,20 @@ def summary(root: str | os.PathLike) -> str:
         f"{info['duration_s']:g} s at {info['fs_hz']:g} Hz each, {_duration(seconds)} in all",
         "channels     " + ", ".join(f"{name} ({units[name]})" for name in dataset.channels),
         f"on disk      {len(manifest.shards)} {formats} shards, {_size(size)}",
+        *_lives_line(meta),
         "",
         _table(meta, classes),
     ]
     return "\n".join(lines) + "\n"
+
+
+def _lives_line(meta: pd.DataFrame) -> list[str]:
+    if "failure_cycle" not in meta:
+        return []
+    lives = meta.groupby("specimen_id").first()
+    modes = ", ".join(f"{n} by {mode}" for mode, n in lives["failure_mode"].value_counts().items())
+    return [f"lives        {len(lives)} run to failure ({modes}); failure at "
+            f"{lives['failure_cycle'].min():.3g}-{lives['failure_cycle'].max():.3g} cycles"]
 
 
 def _table(meta: pd.DataFrame, classes: list[str]) -> str:
@@ -110,6 +124,44 @@ def plot(root: str | os.PathLike, out: str | os.PathLike) -> Path:
         right.set_ylabel("frequency (Hz)", fontsize=8)
     axes[-1][0].set_xlabel("time (s)")
     axes[-1][1].set_xlabel("time (s)")
+    out = Path(out)
+    fig.savefig(out, dpi=100)
+    plt.close(fig)
+    return out
+
+
+def plot_lives(root: str | os.PathLike, out: str | os.PathLike, *, count: int = 6) -> Path:
+    """Draw crack depth against cycles for the first ``count`` lives of a ``[growth]`` dataset.
+
+    The curve is the life as the config grows it again; the dots are the stored records'
+    ``crack_ratio`` at their ``cycle``, so a wrong record shows off the curve.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    dataset = open_dataset(root)
+    config = load_config(Path(root) / "config.toml")
+    if not config.growth.enabled:
+        raise ParameterError("--lives", str(root),
+                             "a run-to-failure dataset (its config.toml enables [growth])")
+    meta = dataset.metadata
+    fig, ax = plt.subplots(figsize=(8, 4.5), constrained_layout=True)
+    for specimen_id in sorted(meta["specimen_id"].unique())[:count]:
+        specimen = draw_specimen(config, specimen_id=int(specimen_id))
+        life = specimen.life.life
+        cycles = np.linspace(0.0, life.failure_cycle, 400)
+        q_max = specimen.crack.depth_m / specimen.crack_ratio
+        line, = ax.plot(cycles, life.depth_m(cycles) / q_max, lw=1,
+                        label=f"specimen {specimen_id} ({life.failure_mode})")
+        rows = meta[meta["specimen_id"] == specimen_id]
+        ax.plot(rows["cycle"], rows["crack_ratio"], "o", ms=3, color=line.get_color())
+    ax.set_xlabel("pinion revolutions (load cycles of the cracked tooth)")
+    ax.set_ylabel("crack depth q / q_max")
+    ax.set_title("crack growth along the first lives (lines: the life; dots: the records)",
+                 fontsize=9)
+    ax.legend(fontsize=7)
     out = Path(out)
     fig.savefig(out, dpi=100)
     plt.close(fig)

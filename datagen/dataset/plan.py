@@ -1,21 +1,26 @@
-"""The plan of a build: which specimens go to which split, and the shard list.
+"""The plan of a build: which specimens go to which split, how many records each has, and the
+shard list.
 
 Each class's specimens are shuffled by the class's own generator and dealt to the splits in
 proportion to ``splits`` (each split with a positive fraction gets at least one specimen of
-every class), so splits are grouped by specimen and stratified by class. A split's samples,
-in ``sample_id`` order, are cut into shards of ``output.shard_size`` rows; the shard list is
-train, then validation, then test.
+every class), so splits are grouped by specimen and stratified by class. With ``[growth]`` the
+lives form one group (:attr:`~datagen.dataset.config.Config.specimen_groups`), dealt alike.
+
+A specimen has ``samples_per_specimen`` records; a life has as many as its monitoring schedule
+gives (:mod:`datagen.dataset.life`), at most that. Record ``j`` of a specimen has ``sample_id =
+specimen_id * samples_per_specimen + j``. A split's records, in ``sample_id`` order, are cut
+into shards of ``output.shard_size`` rows (each life's records into shards of their own, so no
+shard holds two lives); the shard list is train, then validation, then test.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from datagen.dataset.config import SPLITS, Config, config_hash
-from datagen.dataset.scenario import SPLIT_STREAM, seed_sequence, specimen_id
+from datagen.dataset.scenario import SPLIT_STREAM, draw_specimen, seed_sequence, specimen_id
 from datagen.dataset.shards import shard_name
 from datagen.errors import ParameterError
 
@@ -45,12 +50,26 @@ class Plan:
     config_hash: str
     specimens: dict[str, np.ndarray]
     tasks: tuple[ShardTask, ...]
+    records: dict[str, np.ndarray]  # records of each specimen, aligned with ``specimens``
 
     def sample_ids(self, task: ShardTask) -> np.ndarray:
         """The ``sample_id`` values of ``task``'s rows, increasing."""
         per = self.config.dataset.samples_per_specimen
+        ends = np.cumsum(self.records[task.split])
         positions = np.arange(task.start, task.stop)
-        return self.specimens[task.split][positions // per] * per + positions % per
+        owner = np.searchsorted(ends, positions, side="right")
+        first = ends[owner] - self.records[task.split][owner]
+        return self.specimens[task.split][owner] * per + positions - first
+
+    def records_of(self) -> dict[int, int]:
+        """``{specimen_id: record count}`` of every specimen."""
+        return {int(i): int(n) for split in SPLITS
+                for i, n in zip(self.specimens[split], self.records[split])}
+
+    @property
+    def n_samples(self) -> int:
+        """Records in all splits."""
+        return int(sum(n.sum() for n in self.records.values()))
 
     def split_of(self, specimen: int) -> str:
         """The split holding specimen id ``specimen``."""
@@ -101,7 +120,7 @@ def make_plan(config: Config) -> Plan:
     dataset = config.dataset
     counts = split_counts(config.splits.fractions(), dataset.specimens_per_class)
     members: dict[str, list[int]] = {split: [] for split in SPLITS}
-    for label in range(len(config.classes)):
+    for label in range(config.specimen_groups):
         rng = np.random.default_rng(seed_sequence(config, SPLIT_STREAM, label))
         order = rng.permutation(dataset.specimens_per_class)
         start = 0
@@ -110,13 +129,42 @@ def make_plan(config: Config) -> Plan:
             members[split] += [specimen_id(config, label=label, index=int(k)) for k in chosen]
             start += counts[split]
     specimens = {split: np.array(sorted(ids), dtype=np.int64) for split, ids in members.items()}
+    records = {split: record_counts(config, ids) for split, ids in specimens.items()}
     tasks = []
     size, fmt = config.output.shard_size, config.output.format
     for split in SPLITS:
-        total = len(specimens[split]) * dataset.samples_per_specimen
-        count = math.ceil(total / size)
+        bounds = _shard_bounds(records[split], size, per_life=config.growth.enabled)
+        count = len(bounds)
         tasks += [ShardTask(split=split, index=i, count=count,
-                            path=shard_name(split, i, count, fmt),
-                            start=i * size, stop=min((i + 1) * size, total)) for i in range(count)]
+                            path=shard_name(split, i, count, fmt), start=start, stop=stop)
+                  for i, (start, stop) in enumerate(bounds)]
     return Plan(config=config, config_hash=config_hash(config), specimens=specimens,
-                tasks=tuple(tasks))
+                tasks=tuple(tasks), records=records)
+
+
+def record_counts(config: Config, specimen_ids: np.ndarray) -> np.ndarray:
+    """Records of each specimen: ``samples_per_specimen``, or a life's scheduled records."""
+    if not config.growth.enabled:
+        return np.full(len(specimen_ids), config.dataset.samples_per_specimen, dtype=np.int64)
+    return np.array([len(draw_specimen(config, specimen_id=int(i)).life.records)
+                     for i in specimen_ids], dtype=np.int64)
+
+
+def _shard_bounds(records: np.ndarray, size: int, *, per_life: bool) -> list[tuple[int, int]]:
+    """``(start, stop)`` positions of each shard of a split whose specimens have ``records``.
+
+    Examples
+    --------
+    >>> _shard_bounds(np.array([3, 3]), 4, per_life=False)
+    [(0, 4), (4, 6)]
+    >>> _shard_bounds(np.array([3, 5]), 4, per_life=True)
+    [(0, 3), (3, 7), (7, 8)]
+    """
+    total = int(records.sum())
+    if not per_life:
+        return [(start, min(start + size, total)) for start in range(0, total, size)]
+    bounds, start = [], 0
+    for n in (int(n) for n in records):
+        bounds += [(start + k, start + min(k + size, n)) for k in range(0, n, size)]
+        start += n
+    return bounds

@@ -46,6 +46,7 @@ import numpy as np
 
 from datagen.dataset.config import RANDOM_COMPONENTS, Config
 from datagen.dataset.config_tables import OperatingConfig
+from datagen.dataset.life import LifeDraw, LifePoint, draw_life, label_of_ratio, life_point
 from datagen.physics.acquisition import ANTI_ALIAS, BOX_AVERAGE, AntiAliasFilter, BoxAverage
 from datagen.physics.crack import RootCrack
 from datagen.physics.dynamics import GearboxParams, Response, SampleGrid, Scenario
@@ -79,7 +80,8 @@ CHANNEL_UNITS = {
 @dataclass(frozen=True, kw_only=True)
 class Specimen:
     """One gear pair instance: its crack, material, bearings, damping, transfer path and
-    manufacturing errors (``errors`` None: ideal gears, ``accuracy_grade`` 0)."""
+    manufacturing errors (``errors`` None: ideal gears, ``accuracy_grade`` 0); with ``[growth]``
+    its life (``crack`` is then the initial crack)."""
 
     specimen_id: int
     label: int
@@ -90,6 +92,7 @@ class Specimen:
     regime: int | None = None
     accuracy_grade: int = 0
     errors: GearErrors | None = None
+    life: LifeDraw | None = None
 
     @property
     def crack_depth_m(self) -> float:
@@ -106,9 +109,10 @@ class Specimen:
         """Crack angle nu (NaN when healthy: there is no crack to have an angle)."""
         return math.nan if self.crack is None else self.crack.angle_rad
 
-    def mesh_table(self) -> MeshTable:
-        """The mesh stiffness table of this pair (build once, reuse for every sample)."""
-        return MeshTable.from_model(self.pair, self.crack)
+    def mesh_table(self, crack: RootCrack | None = None) -> MeshTable:
+        """The mesh stiffness table of this pair with its crack, or with ``crack`` where given
+        (a record of a life)."""
+        return MeshTable.from_model(self.pair, self.crack if crack is None else crack)
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
@@ -127,6 +131,12 @@ class Sample:
     snr_db: float
     color_alpha: float
     noise_seed: np.random.SeedSequence
+    point: LifePoint | None = None  # with [growth]: where in its specimen's life it is taken
+
+    @property
+    def crack(self) -> RootCrack | None:
+        """The record's own crack (None: the specimen's)."""
+        return None if self.point is None else self.point.crack
 
 
 def specimen_id(config: Config, *, label: int, index: int) -> int:
@@ -211,10 +221,15 @@ def draw_specimen(config: Config, *, specimen_id: int) -> Specimen:
                         damping_ratio=scatter.transfer_path_damping_ratio.sample(rng))
     grade = int(scatter.accuracy_grade.sample(rng))
     errors = draw_gear_errors(pair, grade=grade, rng=rng) if grade else None
+    regime = regime_of(config, label=label, index=index)
+    crack, life = _crack(config, pair, depth, angle_rad), None
+    if config.growth.enabled:
+        life = draw_life(config, pair, angle_rad, config.conditions(regime)[0], rng,
+                         specimen_id=specimen_id)
+        crack = RootCrack(depth_m=life.life.initial_depth_m, angle_rad=angle_rad)
     return Specimen(specimen_id=specimen_id, label=label, pair=pair, params=params,
-                    crack=_crack(config, pair, depth, angle_rad), transfer_path=path,
-                    regime=regime_of(config, label=label, index=index), accuracy_grade=grade,
-                    errors=errors)
+                    crack=crack, transfer_path=path, regime=regime, accuracy_grade=grade,
+                    errors=errors, life=life)
 
 
 def _crack(config: Config, pair: GearPair, depth: float, angle_rad: float) -> RootCrack | None:
@@ -229,6 +244,9 @@ def draw_sample(config: Config, specimen: Specimen, *, index: int) -> Sample:
     """Draw sample ``index`` of ``specimen`` from its own generator (key ``(1, label, k, j)``).
 
     The condition comes from the specimen's regime (:meth:`datagen.dataset.config.Config.conditions`).
+    With ``[growth]``, the mean speed and load are those of the life's duty segment at the
+    record's point (:func:`datagen.dataset.life.life_point`); they are drawn all the same, so
+    every other draw stays where it was.
     """
     k = specimen.specimen_id - specimen.label * config.dataset.specimens_per_class
     sequence = seed_sequence(config, SAMPLE_STREAM, specimen.label, k, index)
@@ -238,6 +256,10 @@ def draw_sample(config: Config, specimen: Specimen, *, index: int) -> Sample:
     kind = op.profile.sample(rng)
     mean_hz = op.mean_speed_hz.sample(rng)
     load_nm = op.load_nm.sample(rng)
+    point = None
+    if specimen.life is not None:
+        point = life_point(config, specimen.life, specimen.pair, index=index)
+        mean_hz, load_nm = point.mean_speed_hz, point.load_nm
     exponent = op.load_exponent.sample(rng)
     # drawn even with the noise off, so that switching it off keeps every condition: the
     # noise-free twin of a dataset has the same speeds and loads
@@ -254,6 +276,7 @@ def draw_sample(config: Config, specimen: Specimen, *, index: int) -> Sample:
         seed=int(sequence.generate_state(1, np.uint64)[0] >> np.uint64(1)),
         profile_kind=kind, profile=profile, mean_speed_hz=mean_hz, fluctuation=fluctuation,
         load=load, load_nm=load_nm, snr_db=snr_db, color_alpha=color_alpha, noise_seed=noise_seed,
+        point=point,
     )
 
 
@@ -299,6 +322,13 @@ def physics_scenario(specimen: Specimen, sample: Sample, table: MeshTable) -> Sc
     """The simulation input of ``sample`` on ``specimen`` (``table``: its mesh table)."""
     return Scenario(pair=specimen.pair, table=table, profile=sample.profile, load=sample.load,
                     params=specimen.params, errors=specimen.errors)
+
+
+def sample_label(config: Config, specimen: Specimen, sample: Sample) -> int:
+    """The class of a record: its specimen's, or with ``[growth]`` the band of its depth."""
+    if sample.point is None:
+        return specimen.label
+    return label_of_ratio(config, sample.point.crack.ratio(specimen.pair.pinion))
 
 
 def record(config: Config, specimen: Specimen, sample: Sample, response: Response

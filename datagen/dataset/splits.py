@@ -90,15 +90,15 @@ class SplitSet:
         """``{specimen_id: split}`` of the specimens the set uses."""
         return {i: split for split, ids in self.specimens.items() for i in ids}
 
-    def document(self, *, samples_per_specimen: int, config_hash: str) -> dict:
-        """The JSON document of ``splits/<name>.json``."""
+    def document(self, *, records: dict[int, int], config_hash: str) -> dict:
+        """The JSON document of ``splits/<name>.json`` (``records``: of every specimen)."""
         return {
             "name": self.name,
             "description": self.description,
             **{split: list(self.specimens[split]) for split in SPLITS},
             "sha256": self.sha256,
             "sizes": {split: {"specimens": len(self.specimens[split]),
-                              "samples": len(self.specimens[split]) * samples_per_specimen}
+                              "samples": sum(records[i] for i in self.specimens[split])}
                       for split in SPLITS},
             "details": self.details,
             "config_hash": config_hash,
@@ -127,7 +127,7 @@ class _Specimen:
 def _specimens(config: Config) -> list[_Specimen]:
     """Label, depth (in the unit of the class bands) and regime of every specimen."""
     result = []
-    for label in range(len(config.classes)):
+    for label in range(config.specimen_groups):
         for k in range(config.dataset.specimens_per_class):
             specimen = draw_specimen(config, specimen_id=specimen_id(config, label=label,
                                                                       index=k))
@@ -140,7 +140,8 @@ def _specimens(config: Config) -> list[_Specimen]:
 
 
 def available_split_sets(config: Config) -> tuple[str, ...]:
-    """The split sets ``config`` defines: all but the cross sets without regimes for both sides.
+    """The split sets ``config`` defines: all but the cross sets without regimes for both sides,
+    and but the severity sets with ``[growth]`` (a life runs through every depth).
 
     Examples
     --------
@@ -154,6 +155,8 @@ def available_split_sets(config: Config) -> tuple[str, ...]:
             sides = {getattr(r, name) for r in config.regimes}
             if not {"train", "test"} <= sides:
                 continue
+        if name.startswith("severity_") and config.growth.enabled:
+            continue
         names.append(name)
     return tuple(names)
 
@@ -232,12 +235,13 @@ def _cross(config: Config, specimens: list[_Specimen], name: str) -> SplitSet:
                              f"'train' for one regime and 'test' for another (the {name} "
                              "split set needs both sides)")
     split = {s: [] for s in SPLITS}
-    for label, class_config in enumerate(config.classes):
+    for label in range(config.specimen_groups):
         members = [s for s in specimens if s.label == label]
         test = [s.specimen_id for s in members if sides[s.regime] == "test"]
         if not test:
-            raise ParameterError(f"split set {name}", f"no test specimen of class "
-                                 f"{class_config.name!r}", "one or more per class")
+            group = "life" if config.growth.enabled else f"of class {config.classes[label].name!r}"
+            raise ParameterError(f"split set {name}", f"no test specimen {group}",
+                                 "one or more per class")
         pool = [s.specimen_id for s in members if sides[s.regime] == "train"]
         train, validation = _deal_pool(config, name, label, pool)
         split["train"] += train
@@ -311,11 +315,12 @@ def split_set_path(root: str | os.PathLike, name: str) -> Path:
 
 
 def write_split_sets(root: str | os.PathLike, split_sets: dict[str, SplitSet], *,
-                     samples_per_specimen: int, config_hash: str) -> dict[str, Path]:
+                     records: dict[int, int], config_hash: str) -> dict[str, Path]:
     """Write each set to ``root/splits/<name>.json`` atomically; return the paths by name.
 
     Split files of other names already in the folder are removed, so the folder holds exactly
-    the sets of this release.
+    the sets of this release. ``records`` gives each specimen's record count
+    (:meth:`datagen.dataset.plan.Plan.records_of`).
     """
     folder = Path(root) / SPLIT_DIR
     if folder.is_dir():
@@ -324,8 +329,7 @@ def write_split_sets(root: str | os.PathLike, split_sets: dict[str, SplitSet], *
                 stale.unlink()
     paths = {}
     for name, split_set in split_sets.items():
-        document = split_set.document(samples_per_specimen=samples_per_specimen,
-                                      config_hash=config_hash)
+        document = split_set.document(records=records, config_hash=config_hash)
         text = json.dumps(document, indent=2, sort_keys=True, allow_nan=False) + "\n"
         paths[name] = atomic_write_text(split_set_path(root, name), text)
     return paths

@@ -53,11 +53,9 @@ from datagen.physics.root_stress import (
 )
 
 __all__ = [
-    "DEFAULT_PARIS", "DutySegment", "Life", "ParisLaw", "grow_crack", "record_cycles",
+    "DEFAULT_PARIS", "DutySegment", "Life", "ParisLaw", "grow_crack", "monitoring_cycles",
     "stress_intensity_mpa_sqrt_m",
 ]
-
-SPACINGS = ("uniform", "end_dense")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -395,19 +393,30 @@ def _walk(phi_on, phi_fail, rate, cycles, max_cycles):
     return None
 
 
-def record_cycles(life: Life, count: int, spacing: str = "uniform") -> np.ndarray:
-    """Cycles of ``count`` records along ``life``: f_j * failure_cycle, j = 0..count-1.
+def monitoring_cycles(life: Life, *, interval: float, dense_from_depth_m: float | None = None,
+                      dense_factor: int = 1) -> np.ndarray:
+    """Cycles at which a condition-monitoring system records ``life``: from cycle 0, every
+    ``interval`` cycles until failure; once a record finds the crack at least
+    ``dense_from_depth_m`` deep, every ``interval / dense_factor`` cycles.
 
-    ``"uniform"``: f_j = j / count; ``"end_dense"``: f_j = 1 - (1 - j / count)^2, denser near
-    failure. The failure cycle itself is never a record.
+    The rule is causal: each next record time depends on the life up to the current record only,
+    never on the failure cycle, so neither the spacing nor the count of the records seen so far
+    tells a prognostic method when the tooth will fail (a schedule at fixed fractions of the life
+    would: the first gap would be failure_cycle / count). The denser phase stands for a system
+    that records more often after an alarm; its onset reveals that the depth passed the
+    trigger, as a real alarm reveals its own trigger. The failure cycle itself is never a record.
 
     >>> life = Life(1e-4, 0.7, 1000.0, "depth_limit", 3e-3, path=None)
-    >>> record_cycles(life, 4).tolist(), record_cycles(life, 4, "end_dense").tolist()
-    ([0.0, 250.0, 500.0, 750.0], [0.0, 437.5, 750.0, 937.5])
+    >>> monitoring_cycles(life, interval=300.0).tolist()
+    [0.0, 300.0, 600.0, 900.0]
     """
-    count = require_int("count", count, 1)
-    if spacing not in SPACINGS:
-        raise ParameterError("spacing", spacing, f"one of {', '.join(SPACINGS)}")
-    j = np.arange(count, dtype=float) / count
-    f = j if spacing == "uniform" else 1.0 - (1.0 - j) ** 2
-    return f * float(life.failure_cycle)
+    require_range("interval", interval, 0.0, low_open=True, unit="cycles")
+    dense_factor = require_int("dense_factor", dense_factor, 1)
+    if dense_from_depth_m is None or dense_factor == 1:
+        return np.arange(0.0, float(life.failure_cycle), interval)
+    cycles, cycle = [], 0.0
+    while cycle < life.failure_cycle:
+        cycles.append(cycle)
+        deep = float(life.depth_m(np.array([cycle]))[0]) >= dense_from_depth_m
+        cycle += interval / dense_factor if deep else interval
+    return np.array(cycles)

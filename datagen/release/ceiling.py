@@ -25,6 +25,7 @@ from datagen.dataset.build import build
 from datagen.dataset.config import Config, config_data, config_hash, parse_config
 from datagen.dataset.hashing import content_hash
 from datagen.dataset.reader import open_dataset
+from datagen.dataset.plan import make_plan
 from datagen.dataset.splits import SplitSet, write_split_sets
 
 __all__ = ["CEILING_MODEL", "noise_free_twin", "run_ceiling"]
@@ -67,7 +68,7 @@ def run_ceiling(config: Config, split_sets: dict[str, SplitSet], *, folder: Path
     twin = noise_free_twin(config)
     report = build(twin, out=folder, jobs=jobs, overwrite=True)
     log(f"ceiling: noise-free twin built, {report.samples_built} records, {report.wall_s:.1f} s")
-    write_split_sets(folder, split_sets, samples_per_specimen=config.dataset.samples_per_specimen,
+    write_split_sets(folder, split_sets, records=make_plan(twin).records_of(),
                      config_hash=config_hash(twin))
     start = time.perf_counter()
     features = indicator_table(open_dataset(folder), channel=channel)

@@ -167,8 +167,7 @@ def release(
     log(f"build: {report.samples_built} records simulated, {report.kept} shards kept, "
         f"{build_s:.1f} s")
     digest = config_hash(config)
-    write_split_sets(root, split_sets, samples_per_specimen=config.dataset.samples_per_specimen,
-                     config_hash=digest)
+    write_split_sets(root, split_sets, records=plan.records_of(), config_hash=digest)
     manifest = read_manifest(root)
     per_shard = _shard_specimens(plan)
     files = {name: split_files(split_set, per_shard) for name, split_set in split_sets.items()}

@@ -13,6 +13,7 @@
 """
 
 import math
+import dataclasses
 import pickle
 
 import numpy as np
@@ -22,7 +23,7 @@ from scipy.integrate import quad
 from datagen.errors import ParameterError
 from datagen.physics import GearPair, RootCrack
 from datagen.physics.crack_growth import (
-    DEFAULT_PARIS, DutySegment, Life, ParisLaw, grow_crack, record_cycles,
+    DEFAULT_PARIS, DutySegment, Life, ParisLaw, grow_crack, monitoring_cycles,
     stress_intensity_mpa_sqrt_m,
 )
 from datagen.physics.root_stress import root_bending_stress_mpa
@@ -285,15 +286,23 @@ def test_life_beyond_max_cycles_is_refused():
 # --- records, pickling and bad input ----------------------------------------------------------
 
 
-def test_record_cycles_and_life_pickles():
+def test_monitoring_cycles_do_not_depend_on_the_failure_cycle_and_life_pickles():
     life = grow_crack(PAIR, DEFAULT_PARIS, initial_depth_m=0.1 * Q_MAX, angle_rad=NU,
                       duty=one_segment())
-    uniform = record_cycles(life, 10)
-    dense = record_cycles(life, 10, "end_dense")
-    j = np.arange(10) / 10
-    assert np.array_equal(uniform, j * life.failure_cycle) and uniform.dtype == np.float64
-    assert np.allclose(dense, (1 - (1 - j) ** 2) * life.failure_cycle, rtol=1e-15)
-    assert np.all(np.diff(np.diff(dense)) < 0)  # denser towards failure
+    interval = life.failure_cycle / 7.3
+    uniform = monitoring_cycles(life, interval=interval)
+    assert np.allclose(uniform, np.arange(8) * interval, rtol=1e-15) and uniform.dtype == np.float64
+    trigger = 0.5 * Q_MAX
+    dense = monitoring_cycles(life, interval=interval, dense_from_depth_m=trigger, dense_factor=4)
+    gaps = np.diff(dense)
+    deep = life.depth_m(dense[:-1]) >= trigger  # the state found at the record before each gap
+    assert deep.any() and not deep.all()
+    assert np.allclose(gaps[~deep], interval) and np.allclose(gaps[deep], interval / 4)
+    assert dense[-1] < life.failure_cycle <= dense[-1] + gaps[-1]
+    # a longer life (smaller C) keeps the same early records: the schedule is causal
+    longer = grow_crack(PAIR, dataclasses.replace(DEFAULT_PARIS, coefficient=0.5 * DEFAULT_PARIS.coefficient),
+                        initial_depth_m=0.1 * Q_MAX, angle_rad=NU, duty=one_segment())
+    assert np.array_equal(monitoring_cycles(longer, interval=interval)[:8], uniform)
     copy = pickle.loads(pickle.dumps(life))
     assert copy == life and np.array_equal(copy.depth_m(dense), life.depth_m(dense))
     with pytest.raises(ParameterError) as err:
@@ -333,8 +342,9 @@ def test_initial_depth_outside_the_model_is_named(depth):
 def test_bad_records_and_duty_are_named():
     life = grow_crack(PAIR, DEFAULT_PARIS, initial_depth_m=0.1 * Q_MAX, angle_rad=NU,
                       duty=one_segment())
-    for call, name in ((lambda: record_cycles(life, 10, "log"), "spacing"),
-                       (lambda: record_cycles(life, 0), "count"),
+    for call, name in ((lambda: monitoring_cycles(life, interval=0.0), "interval"),
+                       (lambda: monitoring_cycles(life, interval=1e4, dense_from_depth_m=1e-3,
+                                                  dense_factor=0), "dense_factor"),
                        (lambda: DutySegment(cycles=0.0, pinion_torque_nm=1.0, speed_hz=1.0), "cycles"),
                        (lambda: DutySegment(cycles=1.0, pinion_torque_nm=-1.0, speed_hz=1.0),
                         "pinion_torque_nm"),

@@ -115,7 +115,7 @@ def test_split_sets_are_deterministic(mini, sets):
 
 
 def test_files_hold_the_lists_with_their_sha256_and_read_back(mini, sets, tmp_path):
-    paths = write_split_sets(tmp_path, sets, samples_per_specimen=3, config_hash="h")
+    paths = write_split_sets(tmp_path, sets, records=make_plan(mini).records_of(), config_hash="h")
     for name, path in paths.items():
         document = json.loads(path.read_text())
         assert document["sha256"] == specimen_list_sha256(document) == sets[name].sha256
@@ -126,7 +126,7 @@ def test_files_hold_the_lists_with_their_sha256_and_read_back(mini, sets, tmp_pa
 def test_an_edited_split_file_is_refused_by_both_readers(mini, sets, tmp_path):
     from ml.data import load_split_set
 
-    path = write_split_sets(tmp_path, sets, samples_per_specimen=3, config_hash="h")["iid"]
+    path = write_split_sets(tmp_path, sets, records=make_plan(mini).records_of(), config_hash="h")["iid"]
     document = json.loads(path.read_text())
     moved = document["test"].pop()
     document["train"].append(moved)
@@ -140,7 +140,7 @@ def test_an_edited_split_file_is_refused_by_both_readers(mini, sets, tmp_path):
 def test_ml_data_reads_the_release_format(mini, sets, tmp_path):
     from ml.data import load_split_set
 
-    write_split_sets(tmp_path, sets, samples_per_specimen=3, config_hash="h")
+    write_split_sets(tmp_path, sets, records=make_plan(mini).records_of(), config_hash="h")
     for name, split_set in sets.items():
         assert load_split_set(tmp_path, name) == {s: list(ids) for s, ids in
                                                   split_set.specimens.items()}

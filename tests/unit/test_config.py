@@ -20,7 +20,7 @@ from datagen.dataset.config import (
     to_toml,
 )
 from datagen.dataset.config_reference import reference_markdown, reference_rows
-from datagen.dataset.distributions import Choice, Fixed, LogUniform, Uniform
+from datagen.dataset.distributions import KINDS, Choice, Fixed, LogUniform, Uniform
 
 ROOT = Path(__file__).resolve().parents[2]
 HEALTHY = {"name": "healthy", "depth": [0, 0]}
@@ -248,8 +248,7 @@ def _leaf_keys(data, prefix=""):
         if name in ("classes", "regimes", "tones"):
             yield key
             yield from (f"{prefix}{name}[].{k}" for k in value[0])
-        elif isinstance(value, dict) and not set(value) <= {"fixed", "choice", "weights",
-                                                             "uniform", "log_uniform"}:
+        elif isinstance(value, dict) and not set(value) <= {*KINDS, "weights"}:
             yield from _leaf_keys(value, key + ".")
         else:
             yield key
@@ -259,7 +258,8 @@ def test_datagen_config_lists_every_key_with_type_default_and_range(capsys):
     assert main(["config"]) == 0
     text = capsys.readouterr().out
     keys = list(_leaf_keys(config_data(parse_config({
-        "regimes": [{"name": "a"}], "noise": {"tones": [{"frequency_hz": 50, "level_db": -20}]}}))))
+        "regimes": [{"name": "a"}], "noise": {"tones": [{"frequency_hz": 50, "level_db": -20}]},
+        "growth": {"enabled": True}}))))
     assert len(keys) == len(reference_rows()) > 30
     for row in reference_rows():
         assert row.key in keys
