@@ -91,13 +91,13 @@ def prognose(table: pd.DataFrame, features: list[str], *, seed: int = 0) -> dict
 
 
 def run_prognostics(dataset_root: str | os.PathLike, out_dir: str | os.PathLike, *,
-                    channel: str = "accel_pinion_y", seed: int = 0,
-                    progress: bool = False) -> dict[str, object]:
+                    channel: str = "accel_pinion_y", seed: int = 0, progress: bool = False,
+                    features_dir: str | os.PathLike | None = None) -> dict[str, object]:
     """Run :func:`prognose` on a built growth dataset and write its results to ``out_dir``.
 
     The features are the :func:`~ml.baselines.indicator_table` of ``channel``, computed once
-    and cached in ``out_dir`` under the dataset's content hash; splits are the ``split``
-    column. Returns the results of :func:`prognose` with ``dataset_hash``, ``channel`` and
+    and cached in ``features_dir`` (default ``out_dir``) under the dataset's content hash, so
+    runs of several seeds can share them; splits are the ``split`` column. Returns the results of :func:`prognose` with ``dataset_hash``, ``channel`` and
     ``versions`` added.
     """
     root, out = Path(dataset_root), Path(out_dir)
@@ -113,7 +113,8 @@ def run_prognostics(dataset_root: str | os.PathLike, out_dir: str | os.PathLike,
         if name not in dataset.channels:
             raise ParameterError("channel", name, f"one of {list(dataset.channels)}")
     data_hash = dataset_hash(root)
-    features = _cached_features(dataset, out, channel, data_hash, progress)
+    cache = out if features_dir is None else Path(features_dir)
+    features = _cached_features(dataset, cache, channel, data_hash, progress)
     table = pd.concat([dataset.metadata[list(COLUMNS)].reset_index(drop=True), features],
                       axis=1)
     results = prognose(table, list(features.columns), seed=seed)

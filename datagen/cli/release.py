@@ -23,6 +23,7 @@ def _seeds(text: str) -> tuple[int, ...]:
 
 def _release(args: argparse.Namespace) -> int:
     from datagen.release.card import results_table
+    from datagen.release.prognostics_card import prognostics_table
     from datagen.dataset.config import load_config
     from datagen.release.pipeline import release
     from datagen.release.baselines import BaselineBudget
@@ -43,7 +44,8 @@ def _release(args: argparse.Namespace) -> int:
           f"sets ({', '.join(report.split_sets)}), manifest.json, README.md"
           + (", results.json" if report.results else ""))
     if report.results:
-        print(results_table(report.results))
+        lives = report.results.get("kind") == "prognostics"
+        print((prognostics_table if lives else results_table)(report.results))
     print(f"time: build {report.build_s:.1f} s, baselines {report.baselines_s:.1f} s, "
           f"total {report.wall_s:.1f} s")
     return 0

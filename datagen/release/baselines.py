@@ -267,9 +267,6 @@ def results_document(*, runs: list[dict], models: dict, timing: dict[str, float]
                      content_hash: str, split_sets: tuple[str, ...],
                      ceiling: dict | None = None) -> dict:
     """The ``results.json`` document (see the module docstring)."""
-    import sklearn
-    import torch
-
     ordered = sorted(runs, key=lambda r: (split_sets.index(r["split_set"]),
                                           MODELS.index(r["model"]), r["seed"]))
     return {
@@ -287,10 +284,18 @@ def results_document(*, runs: list[dict], models: dict, timing: dict[str, float]
         "summary": summarise(ordered),
         "ceiling": ceiling,
         "timing_s": {key: round(value, 3) for key, value in timing.items()},
-        "environment": {"cpus": _cpus(), "jobs": jobs, "python": platform.python_version(),
-                        "numpy": np.__version__, "torch": torch.__version__,
-                        "scikit_learn": sklearn.__version__},
+        "environment": environment(jobs),
     }
+
+
+def environment(jobs: int) -> dict:
+    """CPUs, worker count and library versions of a release's baseline runs."""
+    import sklearn
+    import torch
+
+    return {"cpus": _cpus(), "jobs": jobs, "python": platform.python_version(),
+            "numpy": np.__version__, "torch": torch.__version__,
+            "scikit_learn": sklearn.__version__}
 
 
 def _cpus() -> int:

@@ -80,6 +80,18 @@ COLUMN_DOCS = (
     ("seed", "int64", "", "the record's SeedSequence state folded to 63 bits"),
 )
 
+GROWTH_COLUMN_DOCS = (
+    ("cycle", "float64", "cycles", "pinion revolutions from the start of the life to the record "
+                                   "(load cycles of the cracked tooth)"),
+    ("life_fraction", "float64", "1", "cycle / failure_cycle"),
+    ("rul_cycles", "float64", "cycles", "remaining useful life: failure_cycle - cycle"),
+    ("failure_cycle", "float64", "cycles", "the life's failure cycle (one per specimen)"),
+    ("failure_mode", "string", "", "fracture (K_max reached K_IC) or depth_limit (the crack "
+                                   "reached q_max, where the stiffness model ends)"),
+    ("hours", "float64", "h", "operating time to the record at the duty speeds"),
+)
+"""Columns of a run-to-failure release, after ``crack_angle_rad``."""
+
 CHANNEL_DOCS = {
     "accel_pinion_x": "pinion bearing acceleration normal to the line of action, after the "
                       "transfer path, with noise",
@@ -292,7 +304,11 @@ def _regimes(config: Config) -> str:
 def _columns(config: Config) -> str:
     lines = ["## Columns", "", "One row per record. Scalars:", "",
              "| column | type | unit | meaning |", "|---|---|---|---|"]
-    for name, dtype, unit, doc in COLUMN_DOCS:
+    docs = list(COLUMN_DOCS)
+    if config.growth.enabled:
+        at = [d[0] for d in docs].index("crack_angle_rad") + 1
+        docs[at:at] = GROWTH_COLUMN_DOCS
+    for name, dtype, unit, doc in docs:
         if name == "regime" and not config.regimes:
             continue
         lines.append(f"| `{name}` | {dtype} | {unit} | {doc} |")

@@ -7,10 +7,13 @@
 3. unless ``skip_baselines``, run the CNN, indicator and majority baselines on every split set
    with every seed (:mod:`datagen.release.baselines`), build the noise-free twin and score the
    indicator baseline on it (:mod:`datagen.release.ceiling`), and write ``DIR/results.json``;
+   for a run-to-failure config (``[growth]``), run the prognostics baselines instead
+   (:mod:`datagen.release.prognostics`);
 4. rewrite ``manifest.json`` with the release ``version``, the content hash and, under
    ``files``, the split files, ``results.json`` and ``config.toml`` with their checksums, so
    ``datagen verify`` covers them;
-5. write the release card ``README.md`` (:func:`datagen.release.card.write_release_card`), with one
+5. write the release card ``README.md`` (:func:`datagen.release.card.write_release_card`, or
+   :func:`datagen.release.prognostics_card.write_prognostics_card` for lives), with one
    ``configs:`` entry per split set.
 
 Every split of every split set must be a list of whole shard files (what a ``configs:`` entry
@@ -48,6 +51,8 @@ from datagen.release.baselines import (
 )
 from datagen.dataset.files import atomic_write_text
 from datagen.release.ceiling import run_ceiling
+from datagen.release.prognostics import prognostics_document, run_release_prognostics
+from datagen.release.prognostics_card import write_prognostics_card
 from datagen.dataset.hashing import content_hash
 from datagen.dataset.manifest import (
     FILES_KEY,
@@ -175,15 +180,17 @@ def release(
     results, baselines_s = None, 0.0
     _remove_results(root)
     if not skip_baselines:
-        results = _baselines(root, config, split_sets, budget=budget, jobs=jobs,
-                             cache_dir=cache_dir, version=version, config_hash=digest,
-                             content_hash=data_hash, build_s=build_s, log=log)
+        stage = _prognostics if config.growth.enabled else _baselines
+        results = stage(root, config, split_sets, budget=budget, jobs=jobs,
+                        cache_dir=cache_dir, version=version, config_hash=digest,
+                        content_hash=data_hash, build_s=build_s, log=log)
         baselines_s = results["timing_s"]["baselines"]
         text = json.dumps(results, indent=2, sort_keys=True, allow_nan=False)
         atomic_write_text(root / RESULTS_NAME, text + "\n")
     listed = _write_release_manifest(root, manifest, version=version, content_hash=data_hash)
-    write_release_card(root, plan, manifest.shards, version=version, split_sets=split_sets,
-                       split_files=files, content_hash=data_hash, results=results)
+    card = write_prognostics_card if config.growth.enabled else write_release_card
+    card(root, plan, manifest.shards, version=version, split_sets=split_sets,
+         split_files=files, content_hash=data_hash, results=results)
     return ReleaseReport(root=root, version=version, build=report, split_sets=split_sets,
                          results=results, build_s=build_s, baselines_s=baselines_s,
                          wall_s=time.perf_counter() - start, files=listed)
@@ -224,6 +231,19 @@ def _baselines(root: Path, config: Config, split_sets: dict[str, SplitSet], *,
     return results_document(runs=runs, models=models, timing={"build": build_s, **timing},
                             budget=budget, jobs=jobs, version=version, config_hash=config_hash,
                             content_hash=content_hash, split_sets=names, ceiling=ceiling)
+
+
+def _prognostics(root: Path, config: Config, split_sets: dict[str, SplitSet], *,
+                 budget: BaselineBudget, jobs: int, cache_dir, version: str, config_hash: str,
+                 content_hash: str, build_s: float, log) -> dict:
+    start = time.perf_counter()
+    runs, timing = run_release_prognostics(root, seeds=budget.seeds, log=log)
+    baselines_s = time.perf_counter() - start
+    log(f"prognostics: {len(budget.seeds)} seeds in {baselines_s:.1f} s")
+    return prognostics_document(runs=runs, timing=timing, seeds=budget.seeds, jobs=jobs,
+                                version=version, config_hash=config_hash,
+                                content_hash=content_hash, build_s=build_s,
+                                baselines_s=baselines_s)
 
 
 def _write_release_manifest(root: Path, manifest, *, version: str, content_hash: str
