@@ -16,6 +16,11 @@ test life). :func:`prognostics_document` gathers the scores into ``results.json`
 ``reference``
     whether each learned predictor's test mean beats ``constant_mean`` (the constant mean-RUL
     predictor) on RMSE and on the PHM08 score, lower being better for both;
+``ceiling``
+    the same summary of the learned predictors given the true crack depth of every record as
+    their only feature (:data:`ORACLE_FEATURE`): what the records allow a method that read the
+    crack perfectly, so the gap to it is what the vibration hides and the rest is the scatter
+    of the material and the duty still to come;
 ``timing_s``
     ``build`` (this call's build), ``features`` (the indicator table), ``fits`` (summed over
     seeds), ``baselines`` (wall time of the stage).
@@ -37,6 +42,8 @@ SUMMARY_METRICS = ("rmse_cycles", "rmse_life", "phm08_score", "phm08_score_mean"
                    "alpha_lambda_accuracy", "alpha_lambda_at_lambda", "prognostic_horizon")
 """Test metrics of the summary and the card's table."""
 REFERENCE = "constant_mean"
+ORACLE_FEATURE = "true_crack_ratio"
+LEARNED = ("health_indicator", "regressor")
 
 
 def run_release_prognostics(root: Path, *, seeds: tuple[int, ...], log) -> tuple[list, dict]:
@@ -62,7 +69,24 @@ def run_release_prognostics(root: Path, *, seeds: tuple[int, ...], log) -> tuple
             f"{name} {test[name]['test']['rmse_life']:.3f}" for name in test)
             + f" ({elapsed:.1f} s)")
     timing["fitted"] = fitted
+    timing["ceiling_runs"] = _oracle_runs(root, out, seeds)
     return runs, timing
+
+
+def _oracle_runs(root: Path, out: Path, seeds: tuple[int, ...]) -> list:
+    """The learned predictors' test runs with the true depth as their only feature."""
+    from datagen.dataset.reader import open_dataset
+    from ml.prognostics import COLUMNS, prognose
+
+    meta = open_dataset(root).metadata.reset_index(drop=True)
+    table = meta[list(COLUMNS)].assign(**{ORACLE_FEATURE: meta["crack_ratio"].to_numpy()})
+    runs = []
+    for seed in seeds:
+        metrics = prognose(table, [ORACLE_FEATURE], seed=seed)["metrics"]
+        runs += [{"seed": seed, "predictor": name, "split": "test",
+                  "metrics": {k: v for k, v in metrics[name]["test"].items() if k != "per_life"}}
+                 for name in LEARNED]
+    return runs
 
 
 def prognostics_document(*, runs: list, timing: dict, seeds: tuple[int, ...], jobs: int,
@@ -83,6 +107,8 @@ def prognostics_document(*, runs: list, timing: dict, seeds: tuple[int, ...], jo
         "runs": runs,
         "summary": summary,
         "reference": beats_reference(summary),
+        "ceiling": {"feature": ORACLE_FEATURE, "runs": timing["ceiling_runs"],
+                    "summary": summarise(timing["ceiling_runs"])},
         "fitted": timing["fitted"],
         "timing_s": {"build": round(build_s, 3), "features": round(timing["features"], 3),
                      "fits": round(timing["fits"], 3), "baselines": round(baselines_s, 3)},
@@ -114,7 +140,7 @@ def beats_reference(summary: dict) -> dict:
     base = summary[REFERENCE]
     return {name: {metric: bool(scores[metric]["mean"] < base[metric]["mean"])
                    for metric in ("rmse_cycles", "phm08_score")}
-            for name, scores in summary.items() if name not in (REFERENCE, "mean_life")}
+            for name, scores in summary.items() if name in LEARNED}
 
 
 def _stats(values: list) -> dict:

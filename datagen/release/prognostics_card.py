@@ -131,7 +131,10 @@ def _results(results: dict | None) -> str:
         "there; `regressor` maps the indicators and their running aggregates to the RUL. Both "
         "learned predictors choose their variants on validation. Lower is better for RMSE and "
         "PHM08 (on the error in percent of the life; late predictions cost more), higher for "
-        "the rest (alpha = 0.2).",
+        "the rest (alpha = 0.2). The ceiling rows give the same two predictors the true crack "
+        "depth of every record as their only feature: the gap to them is what the vibration "
+        "hides of the crack, what remains is the scatter of the material and of the duty still "
+        "to come, which no record shows.",
         "",
         prognostics_table(results),
     ]
@@ -147,10 +150,14 @@ def _results(results: dict | None) -> str:
 
 
 def prognostics_table(results: dict) -> str:
-    """The test metrics of every predictor of a prognostics ``results.json``, mean +- sd."""
+    """The test metrics of every predictor of a prognostics ``results.json``, mean +- sd, and
+    the ceiling's rows (the true depth as the only feature)."""
     lines = ["| predictor | " + " | ".join(METRIC_HEADS[m] for m in SUMMARY_METRICS) + " |",
              "|---|" + "---:|" * len(SUMMARY_METRICS)]
-    for name, scores in results["summary"].items():
+    rows = list(results["summary"].items())
+    rows += [(f"ceiling: {name} on the true depth", scores)
+             for name, scores in results["ceiling"]["summary"].items()]
+    for name, scores in rows:
         lines.append(f"| {name} | " + " | ".join(_cell(m, scores[m]) for m in SUMMARY_METRICS)
                      + " |")
     return "\n".join(lines)

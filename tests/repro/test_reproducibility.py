@@ -98,16 +98,26 @@ def test_a_shard_range_outside_the_list_is_an_error(tmp_path):
         build(_config(), out=tmp_path, shards=(5, 9))
 
 
-def test_a_killed_build_resumes_to_the_uninterrupted_content(tmp_path):
+GROWTH = {
+    "dataset": {"specimens_per_class": 4, "samples_per_specimen": 30, "seed": 11},
+    "signal": {"duration_s": 0.25},
+    "operating": {"load_nm": {"uniform": [380.0, 450.0]}},
+    "growth": {"enabled": True, "initial_ratio": {"uniform": [0.1, 0.15]},
+               "record_interval_cycles": 1.5e4, "dense_from_ratio": 0.5, "dense_factor": 2},
+    "output": {"shard_size": 1},
+}
+"""Four run-to-failure lives of 0.25-s records, one record per shard."""
+
+
+def kill_then_resume(config, tmp_path):
     """SIGKILL the whole process group of ``datagen build`` once a shard exists, then resume.
 
-    48 one-sample shards keep the build running for a while after the first shard appears.
+    With one-sample shards the build keeps running for a while after the first shard appears.
     A temp file like the ones a kill during a write leaves is planted too: none may remain.
     """
-    config = _config(dataset={"samples_per_specimen": 8}, signal={"duration_s": 0.25},
-                     output={"shard_size": 1})
     reference = tmp_path / "reference"
     build(config, out=reference)
+    total = len(make_plan(config).tasks)
     path = tmp_path / "config.toml"
     path.write_text(to_toml(config))
     out = tmp_path / "killed"
@@ -120,14 +130,41 @@ def test_a_killed_build_resumes_to_the_uninterrupted_content(tmp_path):
     os.killpg(process.pid, signal.SIGKILL)
     process.wait()
     done = len(list((out / "data").glob("*.parquet")))
-    assert 1 <= done < 48, "the build was not interrupted mid-way"
+    assert 1 <= done < total, "the build was not interrupted mid-way"
     assert not (out / MANIFEST_NAME).exists()
     planted = out / make_plan(config).tasks[3].path
     planted.with_name(f".{planted.name}.0123abcd.tmp").write_bytes(b"partial")
     report = build(config, out=out)
-    assert report.complete and report.kept == done and len(report.built) == 48 - done
+    assert report.complete and report.kept == done and len(report.built) == total - done
     assert content_hash(out) == content_hash(reference)
     assert _temp_files(out) == []
+
+
+def test_a_killed_build_resumes_to_the_uninterrupted_content(tmp_path):
+    """48 one-sample shards of fixed cracks."""
+    kill_then_resume(_config(dataset={"samples_per_specimen": 8}, signal={"duration_s": 0.25},
+                             output={"shard_size": 1}), tmp_path)
+
+
+def test_a_killed_build_of_lives_resumes_to_the_uninterrupted_content(tmp_path):
+    config = parse_config(GROWTH)
+    assert len(make_plan(config).tasks) >= 40
+    kill_then_resume(config, tmp_path)
+
+
+def test_lives_give_the_same_content_on_two_workers_and_other_shard_sizes(tmp_path):
+    config = parse_config(GROWTH)
+    one = build(config, out=tmp_path / "one")
+    assert one.complete
+    two = build(config, out=tmp_path / "two", jobs=2)
+    data = config_data(config)
+    data["output"]["shard_size"] = 7
+    other = parse_config(data)
+    build(other, out=tmp_path / "sevens")
+    assert len(read_manifest(tmp_path / "sevens").shards) < len(read_manifest(tmp_path / "one").shards)
+    assert two.complete
+    assert content_hash(tmp_path / "two") == content_hash(tmp_path / "one") == \
+        content_hash(tmp_path / "sevens")
 
 
 def test_rerunning_a_complete_build_keeps_every_shard(tmp_path):
