@@ -43,7 +43,6 @@ from datagen.dataset.config import (
 from datagen.errors import ParameterError
 from datagen.dataset.plan import Plan, ShardTask, make_plan
 from datagen.physics.simulation import simulate
-from datagen.physics.geometry import GearPair
 from datagen.dataset.life import GROWTH_COLUMNS
 from datagen.dataset.scenario import (
     CHANNEL_UNITS,
@@ -192,7 +191,7 @@ class SampleRenderer:
 
 def file_metadata(config: Config, digest: str) -> dict[str, object]:
     """Metadata shared by every shard of a dataset (``write_shard`` prefixes ``datagen.``)."""
-    pair = GearPair.default()
+    pair = config.gears
     return {
         "config_hash": digest,
         "generator_version": datagen.__version__,

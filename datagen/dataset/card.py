@@ -19,6 +19,7 @@ import yaml
 import datagen
 from datagen.dataset.config import SPLITS, Config
 from datagen.dataset.files import atomic_write_text
+from datagen.dataset.gears import gears_card
 from datagen.dataset.manifest import ManifestEntry
 from datagen.dataset.plan import Plan
 from datagen.dataset.scenario import CHANNEL_UNITS
@@ -157,7 +158,8 @@ def _card_body(plan: Plan, files: dict[str, list[str]], rows: int) -> str:
     lines = [
         f"# {config.dataset.name}",
         "",
-        "Synthetic vibration of a 19/48 spur gear pair with a pinion root crack, simulated by "
+        f"Synthetic vibration of a {config.gears.teeth_pinion}/{config.gears.teeth_gear} spur "
+        "gear pair with a pinion root crack, simulated by "
         f"the gearbox digital twin `datagen` {datagen.__version__}. {rows} samples of "
         f"{sig.duration_s:g} s at {sig.fs_hz:g} Hz; {len(config.classes)} classes; "
         f"{plan.n_specimens} specimens (gear pair instances), each in one split only.",
@@ -170,6 +172,8 @@ def _card_body(plan: Plan, files: dict[str, list[str]], rows: int) -> str:
         lines.append(f"| {split} | {len(paths)} | {int(plan.records[split].sum())} | "
                      f"{n // config.specimen_groups} |")
     lines += ["", *class_table(config)]
+    lines += ["", *gears_card(config.gears, config.specimen.gears,
+                              config.specimen.youngs_modulus_pa.to_data())]
     if lives:
         lines += ["", *growth_text(plan)]
     regime = ", `regime` (operating regime of the specimen)" if config.regimes else ""

@@ -1,7 +1,9 @@
 """Dataset build configuration: TOML -> frozen pydantic models, cross-key checks, TOML and hash.
 
 A config is a TOML file whose tables mirror the models below (``[dataset]``, ``[signal]``,
-``[crack]``, ``[[classes]]``, ``[specimen]``, ``[operating]`` with its ``[operating.sinusoidal]``,
+``[crack]``, ``[[classes]]``, ``[gears]`` (:mod:`datagen.dataset.config_gears`: the gear set, a
+preset or its keys), ``[specimen]`` with its ``[specimen.gears]``, ``[operating]`` with its
+``[operating.sinusoidal]``,
 ``[operating.ramp]`` and ``[operating.random]`` tables, ``[noise]``, optional ``[[regimes]]``
 (:class:`RegimeConfig`: operating regimes dealt to whole specimens), ``[splits]``,
 ``[output]``). Every key is optional except the two keys of each class; a missing key takes its
@@ -60,10 +62,10 @@ from datagen.dataset.distributions import (
     Uniform,
     bounds,
 )
+from datagen.dataset.config_gears import PRESET_NAMES, GearsConfig, preset_values, scattered
+from datagen.dataset.gears import check_gears, depth_limit_m
 from datagen.physics.acquisition import ANTI_ALIAS
-from datagen.physics.crack import RootCrack
 from datagen.physics.gear_errors import GRADES
-from datagen.physics.geometry import GearPair
 from datagen.dataset.config_tables import (
     DEFAULT_CLASSES,
     ClassConfig,
@@ -103,6 +105,7 @@ class Config(Table):
     classes: tuple[ClassConfig, ...] = Field(
         DEFAULT_CLASSES, min_length=1,
         description="severity classes in increasing order; label = index, class 0 healthy")
+    gears: GearsConfig = table(GearsConfig, "the simulated gear set")
     specimen: SpecimenConfig = table(SpecimenConfig, "specimen scatter")
     operating: OperatingConfig = table(OperatingConfig, "operating conditions")
     noise: NoiseConfig = table(NoiseConfig, "sensor noise")
@@ -113,8 +116,26 @@ class Config(Table):
     splits: SplitConfig = table(SplitConfig, "split fractions")
     output: OutputConfig = table(OutputConfig, "storage")
 
+    @model_validator(mode="before")
+    @classmethod
+    def _modulus_from_gears(cls, data: object) -> object:
+        """``specimen.youngs_modulus_pa`` not set: ``gears.youngs_modulus_pa`` (of its preset)."""
+        if not isinstance(data, dict):
+            return data
+        gears, specimen = data.get("gears", {}), data.get("specimen", {})
+        if not isinstance(gears, dict) or not isinstance(specimen, dict) \
+                or "youngs_modulus_pa" in specimen:
+            return data
+        modulus = gears.get("youngs_modulus_pa")
+        if modulus is None and gears.get("preset", "tian-2004") in PRESET_NAMES:
+            modulus = preset_values(gears.get("preset", "tian-2004"))["youngs_modulus_pa"]
+        if modulus is None:
+            return data
+        return {**data, "specimen": {**specimen, "youngs_modulus_pa": modulus}}
+
     @model_validator(mode="after")
     def _check(self) -> Config:
+        check_gears(self.gears, self.specimen.gears)
         _check_classes(self)
         _check_regimes(self)
         _check_splits(self)
@@ -187,9 +208,11 @@ def _depth_limit(config: Config) -> tuple[float, str]:
     if config.crack.depth_unit == "ratio":
         return 1.0, " (q / q_max)"
     steepest = bounds(config.crack.angle_deg)[1]
-    q_max_mm = 1e3 * RootCrack.max_depth_m(GearPair.default().pinion, math.radians(steepest))
+    q_max_mm = 1e3 * depth_limit_m(config.gears, config.specimen.gears, math.radians(steepest))
+    drawn = ", of the smallest pinion [specimen.gears] draws" if scattered(
+        config.specimen.gears) else ""
     return q_max_mm, (f" mm (q_max = h_b / sin(nu) at the largest crack.angle_deg, "
-                      f"{steepest:g} deg)")
+                      f"{steepest:g} deg{drawn})")
 
 
 def _check_regimes(config: Config) -> None:
@@ -284,7 +307,7 @@ def _check_signal(config: Config) -> None:
     if round(sig.duration_s * sig.fs_hz) < 2:
         raise ConfigError("signal.duration_s", sig.duration_s,
                           f">= {2 / sig.fs_hz:g} s (at least 2 samples at signal.fs_hz)")
-    teeth = GearPair.default().teeth_pinion
+    teeth = config.gears.teeth_pinion
     for prefix, op in _operating_tables(config):
         low, high = _speed_extremes_hz(op, sig)
         if low <= 0:
@@ -352,8 +375,9 @@ def load_config(path: str | Path | None = None) -> Config:
 def config_data(config: Config) -> dict:
     """The config as plain TOML-ready data (nested dicts, lists, str, float, int, bool).
 
-    A regime's unset override keys are left out, and so are an empty ``regimes`` array and a
-    ``[growth]`` table that is not enabled, so configs without them keep the data (and the
+    A regime's unset override keys are left out, and so are an empty ``regimes`` array, a
+    ``[growth]`` table that is not enabled, a ``[gears]`` table of the default set (tian-2004
+    as it is) and an empty ``[specimen.gears]``, so configs without them keep the data (and the
     :func:`config_hash`) they had before they existed.
     """
     data = config.model_dump(mode="json", exclude_none=True)
@@ -361,6 +385,10 @@ def config_data(config: Config) -> dict:
         del data["regimes"]
     if not config.growth.enabled:
         del data["growth"]
+    if config.gears == GearsConfig():
+        del data["gears"]
+    if not data["specimen"]["gears"]:
+        del data["specimen"]["gears"]
     return data
 
 

@@ -152,6 +152,14 @@ class Real(Interval, Key):
 
 
 @dataclass(frozen=True)
+class OptionalReal(Real):
+    """A number in an interval, or unset (None: the table derives it)."""
+
+    def schema(self) -> cs.CoreSchema:
+        return cs.nullable_schema(self.number_schema())
+
+
+@dataclass(frozen=True)
 class Integer(Key):
     """An integer in ``[low, high]`` (not a bool, not a float)."""
 

@@ -24,6 +24,7 @@ from datagen.dataset.config_keys import (
     required,
     table,
 )
+from datagen.dataset.config_gears import SpecimenGearsConfig
 from datagen.dataset.distributions import (
     Categorical,
     Choice,
@@ -122,7 +123,7 @@ class SpecimenConfig(Table):
 
     _path: ClassVar[str] = "specimen."
     youngs_modulus_pa: Annotated[Distribution, Support(5e10, 5e11, unit="Pa")] = key(
-        Fixed(value=2.068e11), "Young's modulus of both gears")
+        Fixed(value=2.068e11), "Young's modulus of both gears (default: gears.youngs_modulus_pa)")
     bearing_stiffness_n_per_m: Annotated[Distribution, Support(1e6, 1e11, unit="N/m")] = key(
         Fixed(value=6.56e8), "bearing stiffness, drawn for pinion and gear independently")
     bearing_damping_n_s_per_m: Annotated[Distribution, Support(0.0, 1e6, unit="N s/m")] = key(
@@ -140,6 +141,10 @@ class SpecimenConfig(Table):
         Fixed(value=0.0), "ISO 1328-1 accuracy grade of both gears (pitch, profile, run-out "
                           f"errors drawn within it), integers {GRADES[0]}-{GRADES[1]}; 0: ideal "
                           "gears")
+    gears: SpecimenGearsConfig = table(
+        SpecimenGearsConfig, "[gears] keys (not the tooth counts, not youngs_modulus_pa) as "
+                             "distributions drawn per specimen, e.g. face_width_m = { uniform = "
+                             "[0.0159, 0.0161] }; a key not set: as in [gears]")
 
 
 class SinusoidalConfig(Table):

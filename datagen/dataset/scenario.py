@@ -6,7 +6,8 @@ specimen).
 
 Seeds. Every draw comes from ``numpy.random.SeedSequence(dataset.seed, spawn_key=key)`` with
 
-- ``key = (0, label, k)`` for a specimen (crack, material, bearings, damping, transfer path),
+- ``key = (0, label, k)`` for a specimen (crack, material, the ``[specimen.gears]`` scatter,
+  bearings, damping, transfer path),
 - ``key = (1, label, k, j)`` for a sample; its first child draws the operating condition and
   the SNR and noise colour (drawn also when the noise is off, so that switching it off keeps
   every condition), its second the sensor noise,
@@ -38,7 +39,6 @@ Examples
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -46,6 +46,7 @@ import numpy as np
 
 from datagen.dataset.config import RANDOM_COMPONENTS, Config
 from datagen.dataset.config_tables import OperatingConfig
+from datagen.dataset.gears import draw_gears
 from datagen.dataset.life import LifeDraw, LifePoint, draw_life, label_of_ratio, life_point
 from datagen.physics.acquisition import ANTI_ALIAS, BOX_AVERAGE, AntiAliasFilter, BoxAverage
 from datagen.physics.crack import RootCrack
@@ -207,9 +208,10 @@ def draw_specimen(config: Config, *, specimen_id: int) -> Specimen:
     angle_rad = math.radians(config.crack.angle_deg.sample(rng))
     low, high = config.classes[label].depth
     depth = float(rng.uniform(low, high))
-    pair = dataclasses.replace(GearPair.default(),
-                               youngs_modulus_pa=scatter.youngs_modulus_pa.sample(rng))
+    pair, bodies = draw_gears(config.gears, scatter.gears, rng,
+                              youngs_modulus_pa=scatter.youngs_modulus_pa.sample(rng))
     params = GearboxParams(
+        **bodies,
         bearing_stiffness_pinion_n_per_m=scatter.bearing_stiffness_n_per_m.sample(rng),
         bearing_stiffness_gear_n_per_m=scatter.bearing_stiffness_n_per_m.sample(rng),
         bearing_damping_pinion_n_s_per_m=scatter.bearing_damping_n_s_per_m.sample(rng),

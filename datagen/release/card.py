@@ -184,7 +184,8 @@ def _intro(plan: Plan, rows: int, version: str, content_hash: str) -> str:
     sig = config.signal
     return (
         f"# {config.dataset.name} {version}\n\n"
-        "A benchmark of synthetic vibration records of a single-stage spur gearbox (19/48 teeth) "
+        "A benchmark of synthetic vibration records of a single-stage spur gearbox "
+        f"({config.gears.teeth_pinion}/{config.gears.teeth_gear} teeth) "
         "with a root crack on one pinion tooth, for machine-learning fault diagnosis. "
         f"{rows} records of {sig.duration_s:g} s at {sig.fs_hz:g} Hz from {plan.n_specimens} "
         f"specimens (independent gear pairs, {config.dataset.specimens_per_class} per class, "

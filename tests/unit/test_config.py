@@ -245,7 +245,9 @@ def _leaf_keys(data, prefix=""):
     """Key paths of the config data, walked independently of reference_rows."""
     for name, value in data.items():
         key = f"{prefix}{name}"
-        if name in ("classes", "regimes", "tones"):
+        if key == "specimen.gears":  # one row: a table of [gears] keys as distributions
+            yield key
+        elif name in ("classes", "regimes", "tones"):
             yield key
             yield from (f"{prefix}{name}[].{k}" for k in value[0])
         elif isinstance(value, dict) and not set(value) <= {*KINDS, "weights"}:
@@ -259,7 +261,8 @@ def test_datagen_config_lists_every_key_with_type_default_and_range(capsys):
     text = capsys.readouterr().out
     keys = list(_leaf_keys(config_data(parse_config({
         "regimes": [{"name": "a"}], "noise": {"tones": [{"frequency_hz": 50, "level_db": -20}]},
-        "growth": {"enabled": True}}))))
+        "growth": {"enabled": True}, "gears": {"preset": "chen-shao-2011"},
+        "specimen": {"gears": {"face_width_m": {"uniform": [0.0199, 0.0201]}}}}))))
     assert len(keys) == len(reference_rows()) > 30
     for row in reference_rows():
         assert row.key in keys
