@@ -23,6 +23,7 @@ import numpy as np
 import pytest
 
 from datagen.physics import GearPair, RootCrack, StiffnessModel, mesh_stiffness, pair_stiffness
+from datagen.physics.gear_presets import PRESETS
 from datagen.physics.stiffness import FilletAngleRule, hertz_stiffness
 
 ONE_REV = np.linspace(0.0, 2 * math.pi, 19 * 400, endpoint=False)
@@ -34,17 +35,7 @@ def pair():
 
 
 def chen_pair():
-    return GearPair(
-        teeth_pinion=25,
-        teeth_gear=30,
-        module_m=2e-3,
-        pressure_angle_rad=math.radians(20),
-        face_width_m=20e-3,
-        bore_radius_pinion_m=6.5e-3,
-        bore_radius_gear_m=7.6e-3,
-        youngs_modulus_pa=2e11,
-        poisson_ratio=0.3,
-    )
+    return PRESETS["chen-shao-2011"].pair
 
 
 def test_contact_ratio_of_default_set(pair):
