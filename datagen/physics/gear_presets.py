@@ -6,17 +6,14 @@ the Sainsot fillet term where the source has none; a density where the masses ar
 
 References
 ----------
-.. [1] X. Tian, "Dynamic simulation for system response of gearbox including localized gear
-   faults", MSc thesis, University of Alberta, 2004.
-.. [2] S. Wu, M. J. Zuo, A. Parey, "Simulation of spur gear dynamics and estimation of fault
-   growth", J. Sound Vib. 317 (2008) 608-624.
-.. [3] O. D. Mohammed, M. Rantatalo, J.-O. Aidanpaa, "Improving mesh stiffness calculation of
-   cracked gears for the purpose of vibration-based fault analysis", Eng. Fail. Anal. 34 (2013)
-   235-251.
-.. [4] Z. Chen, Y. Shao, "Dynamic simulation of spur gear with tooth root crack propagating
-   along tooth width and crack depth", Eng. Fail. Anal. 18 (2011) 2149-2164.
-.. [5] F. Chaari, W. Bartelmus, R. Zimroz, T. Fakhfakh, M. Haddar, "Gearbox vibration signal
-   amplitude and frequency modulation", Shock Vib. 19 (2012) 635-652.
+.. [1] tian-2004: X. Tian, MSc thesis, University of Alberta, 2004 ("Dynamic simulation for
+   system response of gearbox including localized gear faults"); S. Wu, M. J. Zuo, A. Parey,
+   J. Sound Vib. 317 (2008) 608-624; O. D. Mohammed, M. Rantatalo, J.-O. Aidanpaa, Eng. Fail.
+   Anal. 34 (2013) 235-251.
+.. [2] chen-shao-2011: Z. Chen, Y. Shao, "Dynamic simulation of spur gear with tooth root crack
+   propagating along tooth width and crack depth", Eng. Fail. Anal. 18 (2011) 2149-2164.
+.. [3] chaari-2012: F. Chaari, W. Bartelmus, R. Zimroz, T. Fakhfakh, M. Haddar, "Gearbox
+   vibration signal amplitude and frequency modulation", Shock Vib. 19 (2012) 635-652.
 
 Examples
 --------
@@ -57,47 +54,48 @@ class GearPreset:
     chosen: str
 
 
+def _standard_pair(teeth: tuple[int, int], module_mm: float, width_mm: float,
+                   bores_mm: tuple[float, float], modulus_pa: float, poisson: float) -> GearPair:
+    """A 20 deg full-depth pair (h_a* = 1, c* = 0.25) from the values as papers print them."""
+    return GearPair(teeth_pinion=teeth[0], teeth_gear=teeth[1], module_m=module_mm / 1e3,
+                    pressure_angle_rad=math.radians(20.0), face_width_m=width_mm / 1e3,
+                    bore_radius_pinion_m=bores_mm[0] / 1e3, bore_radius_gear_m=bores_mm[1] / 1e3,
+                    youngs_modulus_pa=modulus_pa, poisson_ratio=poisson)
+
+
 def _bodies(m1: float, m2: float, i1: float, i2: float) -> dict[str, float]:
     return {"mass_pinion_kg": m1, "mass_gear_kg": m2,
             "inertia_pinion_kg_m2": i1, "inertia_gear_kg_m2": i2}
 
 
 _DEFAULT = GearboxParams()
+_TIAN = GearPreset(
+    name="tian-2004", pair=GearPair.default(), density_kg_m3=STEEL_DENSITY_KG_M3,
+    bodies=_bodies(_DEFAULT.mass_pinion_kg, _DEFAULT.mass_gear_kg,
+                   _DEFAULT.inertia_pinion_kg_m2, _DEFAULT.inertia_gear_kg_m2),
+    source="X. Tian, MSc thesis, U. Alberta 2004; S. Wu, M. J. Zuo, A. Parey, J. Sound Vib. 317 "
+           "(2008) 608-624; O. D. Mohammed et al., Eng. Fail. Anal. 34 (2013) 235-251",
+    chosen="hub bores 10 / 25 mm (the sources have no fillet-foundation term)")
 
-PRESETS: dict[str, GearPreset] = {p.name: p for p in (
-    GearPreset(
-        name="tian-2004",
-        pair=GearPair.default(),
-        density_kg_m3=STEEL_DENSITY_KG_M3,
-        bodies=_bodies(_DEFAULT.mass_pinion_kg, _DEFAULT.mass_gear_kg,
-                       _DEFAULT.inertia_pinion_kg_m2, _DEFAULT.inertia_gear_kg_m2),
-        source="X. Tian, MSc thesis, U. Alberta 2004; S. Wu, M. J. Zuo, A. Parey, J. Sound Vib. "
-               "317 (2008) 608-624; O. D. Mohammed et al., Eng. Fail. Anal. 34 (2013) 235-251",
-        chosen="hub bores 10 / 25 mm (the sources have no fillet-foundation term)",
-    ),
-    GearPreset(
-        name="chen-shao-2011",
-        pair=GearPair(teeth_pinion=25, teeth_gear=30, module_m=2e-3,
-                      pressure_angle_rad=math.radians(20.0), face_width_m=20e-3,
-                      bore_radius_pinion_m=6.5e-3, bore_radius_gear_m=7.6e-3,
-                      youngs_modulus_pa=2.0e11, poisson_ratio=0.3),
-        density_kg_m3=STEEL_DENSITY_KG_M3,
-        bodies=_bodies(0.3083, 0.4439, 0.96e-4, 2.0e-4),
-        source="Z. Chen, Y. Shao, Eng. Fail. Anal. 18 (2011) 2149-2164 (values as in a public "
-               "reproduction of the paper; see PHYSICS.md 6.2)",
-        chosen="density 7850 kg/m^3 (what the published masses imply)",
-    ),
-    GearPreset(
-        name="chaari-2012",
-        pair=GearPair(teeth_pinion=20, teeth_gear=40, module_m=3e-3,
-                      pressure_angle_rad=math.radians(20.0), face_width_m=23e-3,
-                      bore_radius_pinion_m=10e-3, bore_radius_gear_m=20e-3,
-                      youngs_modulus_pa=2.068e11, poisson_ratio=0.33),
-        density_kg_m3=7800.0,
-        bodies=_bodies(0.6, 1.5, 2.7e-4, 2.7e-3),
-        source="F. Chaari, W. Bartelmus, R. Zimroz, T. Fakhfakh, M. Haddar, Shock Vib. 19 "
-               "(2012) 635-652 (values as in public re-implementations; see PHYSICS.md 6.2)",
-        chosen="hub bores 10 / 20 mm; density 7800 kg/m^3; 20 deg, full-depth standard teeth",
-    ),
-)}
+_PUBLISHED = (
+    # name, (Z1, Z2), module mm, face width mm, bores mm, E Pa, nu, density kg/m^3,
+    # published (m1, m2 kg, I1, I2 kg m^2), source, chosen here
+    ("chen-shao-2011", (25, 30), 2.0, 20.0, (6.5, 7.6), 2.0e11, 0.3, STEEL_DENSITY_KG_M3,
+     (0.3083, 0.4439, 0.96e-4, 2.0e-4),
+     "Z. Chen, Y. Shao, Eng. Fail. Anal. 18 (2011) 2149-2164 (values as in a public "
+     "reproduction of the paper; see PHYSICS.md 6.2)",
+     "density 7850 kg/m^3 (what the published masses imply)"),
+    ("chaari-2012", (20, 40), 3.0, 23.0, (10.0, 20.0), 2.068e11, 0.33, 7800.0,
+     (0.6, 1.5, 2.7e-4, 2.7e-3),
+     "F. Chaari, W. Bartelmus, R. Zimroz, T. Fakhfakh, M. Haddar, Shock Vib. 19 (2012) 635-652 "
+     "(values as in public re-implementations; see PHYSICS.md 6.2)",
+     "hub bores 10 / 20 mm; density 7800 kg/m^3; 20 deg, full-depth standard teeth"),
+)
+
+PRESETS: dict[str, GearPreset] = {_TIAN.name: _TIAN, **{
+    name: GearPreset(name=name, pair=_standard_pair(teeth, module, width, bores, modulus, nu),
+                     density_kg_m3=density, bodies=_bodies(*bodies), source=source,
+                     chosen=chosen)
+    for name, teeth, module, width, bores, modulus, nu, density, bodies, source, chosen
+    in _PUBLISHED}}
 """The presets by name; ``tian-2004`` is the default pair with its published bodies."""
