@@ -79,7 +79,8 @@ def _intro(plan: Plan, rows: int, version: str, content_hash: str) -> str:
     sig = config.signal
     return (
         f"# {config.dataset.name} {version}\n\n"
-        "Run-to-failure histories of a single-stage spur gearbox (19/48 teeth) whose pinion root "
+        "Run-to-failure histories of a single-stage spur gearbox "
+        f"({config.gears.teeth_pinion}/{config.gears.teeth_gear} teeth) whose pinion root "
         "crack grows by fatigue, for remaining-useful-life (RUL) prognostics: "
         f"{plan.n_specimens} lives, {rows} vibration records of {sig.duration_s:g} s at "
         f"{sig.fs_hz:g} Hz taken along them, each with its cycle, its true crack depth and its "
