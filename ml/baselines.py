@@ -31,11 +31,11 @@ from tqdm import tqdm
 
 import datagen
 from datagen.analysis.indicators import condition_indicators
-from datagen.analysis.order_tracking import shaft_angle
+from datagen.analysis.tacho_tracking import ANGLE_CHANNELS, record_angle, record_speed
 from datagen.errors import ParameterError, require_int
 from datagen.dataset.reader import Dataset, open_dataset
 from datagen.dataset.shards import read_shard
-from ml.data import SPEED_CHANNEL, dataset_hash, split_assignment, split_rows
+from ml.data import dataset_hash, split_assignment, split_rows
 from ml.metrics import compute_metrics, write_metrics
 from ml.train import check_run_folder, clear_run_folder, write_json
 
@@ -69,6 +69,7 @@ def run_baselines(
     overwrite: bool = False,
     progress: bool = True,
     features: pd.DataFrame | None = None,
+    angle_source: str = "speed",
 ) -> dict[str, dict[str, dict[str, object]]]:
     """Fit both baselines on ``train``; write and return their metrics per split.
 
@@ -91,6 +92,9 @@ def run_baselines(
     features : DataFrame, optional
         :func:`indicator_table` of this dataset and ``channel``, computed once and reused for
         several split sets or seeds (its rows must be those of the dataset's metadata).
+    angle_source : str
+        Where the shaft angle comes from: ``"speed"`` (the exact ``speed_hz`` channel) or
+        ``"tacho"`` (the pulse train, as a test rig records it).
 
     Returns
     -------
@@ -107,15 +111,14 @@ def run_baselines(
     if not (data / "manifest.json").is_file():
         raise ParameterError("data", str(data), "a dataset folder holding manifest.json")
     dataset = open_dataset(data)
-    for name in (channel, SPEED_CHANNEL):
-        if name not in dataset.channels:
-            raise ParameterError("channel", name, f"one of {list(dataset.channels)}")
+    check_channels(dataset, channel, angle_source)
     assignment = split_assignment(dataset, split_set)
     train_rows = split_rows(dataset.metadata, assignment, "train")
     splits = [s for s in EVALUATION_SPLITS if s in assignment]
     data_hash = dataset_hash(data)
     if features is None:
-        features = indicator_table(dataset, channel=channel, progress=progress)
+        features = indicator_table(dataset, channel=channel, progress=progress,
+                                   angle_source=angle_source)
     elif len(features) != len(dataset.metadata):
         raise ParameterError("features", f"{len(features)} rows",
                              f"the {len(dataset.metadata)} rows of {data}")
@@ -170,26 +173,31 @@ def run_baselines(
     return results
 
 
-def indicator_table(dataset: Dataset, *, channel: str, progress: bool = False) -> pd.DataFrame:
+def indicator_table(dataset: Dataset, *, channel: str, progress: bool = False,
+                    angle_source: str = "speed") -> pd.DataFrame:
     """Condition indicators and operating condition of every row of ``dataset.metadata``.
 
     One row per metadata row, same order, one column per feature: the
     :func:`~datagen.analysis.indicators.condition_indicators` of ``channel`` and what a user
-    reads off the speed channel, ``speed_mean_hz`` and ``speed_fluctuation`` (its standard
-    deviation over its mean). No label or crack column enters. The shaft angle of each record
-    is :func:`datagen.analysis.order_tracking.shaft_angle` of ``speed_hz``; ``mesh_order`` (the
-    pinion tooth count) and ``fs_hz`` come from the file metadata.
+    reads off the angle source, ``speed_mean_hz`` and ``speed_fluctuation`` (its standard
+    deviation over its mean). No label or crack column enters. The shaft angle and speed of each
+    record are :func:`datagen.analysis.tacho_tracking.record_angle` and ``record_speed`` of
+    ``angle_source``'s channel: the exact ``speed_hz``, or the ``tacho`` pulses (N per
+    revolution from the file metadata); ``mesh_order`` (the pinion tooth count) and ``fs_hz``
+    come from the file metadata.
     """
     fs_hz = float(dataset.file_metadata["fs_hz"])
     mesh_order = int(dataset.file_metadata["mesh_order"])
+    source = check_channels(dataset, channel, angle_source)
+    pulses = int(dataset.file_metadata.get("tacho_pulses_per_rev", 1))
     rows = []
     bar = tqdm(total=len(dataset.metadata), desc="indicators", unit="record",
                disable=not progress)
     for entry in dataset.manifest.shards:
-        signals = read_shard(dataset.root / entry.path, channels=(channel, SPEED_CHANNEL)).signals
-        speeds = signals[SPEED_CHANNEL].astype(np.float64)
-        angles = shaft_angle(speeds, fs_hz)
-        for x, angle, speed in zip(signals[channel], angles, speeds):
+        signals = read_shard(dataset.root / entry.path, channels=(channel, source)).signals
+        for x, trace in zip(signals[channel], signals[source]):
+            angle = record_angle(trace, fs_hz, source=angle_source, pulses_per_rev=pulses)
+            speed = record_speed(trace, fs_hz, source=angle_source, pulses_per_rev=pulses)
             row = condition_indicators(x, fs_hz, angle, mesh_order=mesh_order)
             mean_speed = float(speed.mean())
             row.update(speed_mean_hz=mean_speed, speed_fluctuation=float(speed.std()) / mean_speed)
@@ -197,6 +205,17 @@ def indicator_table(dataset: Dataset, *, channel: str, progress: bool = False) -
             bar.update()
     bar.close()
     return pd.DataFrame(rows)
+
+
+def check_channels(dataset: Dataset, channel: str, angle_source: str) -> str:
+    """The channel of ``angle_source``, after checking that it and ``channel`` are stored."""
+    if angle_source not in ANGLE_CHANNELS:
+        raise ParameterError("angle_source", angle_source, f"one of {sorted(ANGLE_CHANNELS)}")
+    source = ANGLE_CHANNELS[angle_source]
+    for name in (channel, source):
+        if name not in dataset.channels:
+            raise ParameterError("channel", name, f"one of {list(dataset.channels)}")
+    return source
 
 
 def _select_classifier(

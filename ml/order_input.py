@@ -30,7 +30,7 @@ import numpy as np
 
 from datagen.analysis.order_tracking import angular_resample, shaft_angle
 from datagen.errors import ParameterError, require_int, require_range
-from ml.data import SPEED_CHANNEL
+from datagen.analysis.tacho_tracking import ANGLE_CHANNELS, record_angle
 from ml.model import MIN_FRAMES
 
 __all__ = ["AngleGridInput", "OrderSpectrogramTransform", "shaft_angle"]
@@ -39,8 +39,10 @@ __all__ = ["AngleGridInput", "OrderSpectrogramTransform", "shaft_angle"]
 class AngleGridInput:
     """What the angle-domain inputs share: the channels read, the grid checks, the run record.
 
-    A subclass is a frozen dataclass with the fields ``channel`` and ``samples_per_rev`` and a
-    class attribute ``input`` naming its ``--input`` kind.
+    A subclass is a frozen dataclass with the fields ``channel``, ``samples_per_rev``,
+    ``angle_source`` (``"speed"``: the exact ``speed_hz`` channel; ``"tacho"``: the pulse train
+    of ``pulses_per_rev`` pulses per revolution, as a test rig records it) and a class attribute
+    ``input`` naming its ``--input`` kind.
     """
 
     input: ClassVar[str]
@@ -50,6 +52,10 @@ class AngleGridInput:
         if not isinstance(self.channel, str) or not self.channel:
             raise ParameterError("channel", self.channel, "a channel name")
         require_int("samples_per_rev", self.samples_per_rev, 8)
+        if self.angle_source not in ANGLE_CHANNELS:
+            raise ParameterError("angle_source", self.angle_source,
+                                 f"one of {sorted(ANGLE_CHANNELS)}")
+        require_int("pulses_per_rev", self.pulses_per_rev, 1)
         for name in fractions:
             points = getattr(self, name) * self.samples_per_rev
             if abs(points - round(points)) > 1e-9:
@@ -58,8 +64,13 @@ class AngleGridInput:
 
     @property
     def channels(self) -> tuple[str, str]:
-        """Columns read per record: the vibration channel and the speed."""
-        return self.channel, SPEED_CHANNEL
+        """Columns read per record: the vibration channel and the angle source's channel."""
+        return self.channel, ANGLE_CHANNELS[self.angle_source]
+
+    def angle(self, trace: np.ndarray, fs_hz: float) -> np.ndarray:
+        """The shaft angle of a record from its angle-source channel ``trace``."""
+        return record_angle(trace, fs_hz, source=self.angle_source,
+                            pulses_per_rev=self.pulses_per_rev)
 
     def to_dict(self) -> dict[str, object]:
         """The fields as a JSON-ready dict (``type(self)(**d)`` rebuilds it)."""
@@ -134,6 +145,8 @@ class OrderSpectrogramTransform(AngleGridInput):
     input: ClassVar[str] = "order"
     channel: str = "accel_pinion_y"
     samples_per_rev: int = 2048
+    angle_source: str = "speed"
+    pulses_per_rev: int = 1
     window_revs: float = 2.0
     hop_revs: float = 0.5
     max_order: float = 200.0
@@ -181,7 +194,8 @@ class OrderSpectrogramTransform(AngleGridInput):
         return self._frames(round(self.input_revs * self.samples_per_rev))
 
     def record(self, x: np.ndarray, speed_hz: np.ndarray, fs_hz: float) -> np.ndarray:
-        """Log-amplitude order spectrogram ``(n_bins, n_frames)`` of one record.
+        """Log-amplitude order spectrogram ``(n_bins, n_frames)`` of one record (``speed_hz``:
+        the trace of the angle source, the speed or the tacho pulses).
 
         Raises
         ------
@@ -189,7 +203,7 @@ class OrderSpectrogramTransform(AngleGridInput):
             If the record holds fewer revolutions than one input (``input_revs``).
         """
         _, x_angle = angular_resample(np.asarray(x, dtype=np.float64), fs_hz,
-                                      shaft_angle(speed_hz, fs_hz),
+                                      self.angle(speed_hz, fs_hz),
                                       samples_per_rev=self.samples_per_rev)
         n_frames = self._frames(x_angle.size)
         if n_frames < self.input_frames:
@@ -207,7 +221,7 @@ class OrderSpectrogramTransform(AngleGridInput):
     def compute(self, signals: dict[str, np.ndarray], fs_hz: float) -> np.ndarray:
         """Spectrograms ``(rows, n_bins, max n_frames)`` of a batch, NaN after a row's last frame."""
         records = [self.record(x, speed, fs_hz)
-                   for x, speed in zip(signals[self.channel], signals[SPEED_CHANNEL])]
+                   for x, speed in zip(signals[self.channel], signals[self.channels[1]])]
         out = np.full((len(records), self.n_bins, max(r.shape[1] for r in records)), np.nan,
                       dtype=np.float32)
         for row, spec in enumerate(records):

@@ -23,9 +23,8 @@ from typing import ClassVar
 
 import numpy as np
 
-from datagen.analysis.order_tracking import angular_resample, shaft_angle, synchronous_average
+from datagen.analysis.order_tracking import angular_resample, synchronous_average
 from datagen.errors import ParameterError, require_int, require_range
-from ml.data import SPEED_CHANNEL
 from ml.model import MIN_FRAMES
 from ml.order_input import AngleGridInput
 
@@ -107,6 +106,8 @@ class SynchronousSpectrogramTransform(AngleGridInput):
     input: ClassVar[str] = "synchronous"
     channel: str = "accel_pinion_y"
     samples_per_rev: int = 2048
+    angle_source: str = "speed"
+    pulses_per_rev: int = 1
     frame_revs: float = 0.25
     hop_revs: float = 0.03125
     max_order: float = 400.0
@@ -161,7 +162,7 @@ class SynchronousSpectrogramTransform(AngleGridInput):
     def revolutions(self, x: np.ndarray, speed_hz: np.ndarray, fs_hz: float) -> np.ndarray:
         """The record on the angle grid, ``(n_revs, samples_per_rev)``, whole revolutions."""
         return angular_resample(np.asarray(x, dtype=np.float64), fs_hz,
-                                shaft_angle(speed_hz, fs_hz),
+                                self.angle(speed_hz, fs_hz),
                                 samples_per_rev=self.samples_per_rev)[1]
 
     def signals(self, x: np.ndarray, speed_hz: np.ndarray, fs_hz: float) -> list[np.ndarray]:
@@ -209,4 +210,4 @@ class SynchronousSpectrogramTransform(AngleGridInput):
     def compute(self, signals: dict[str, np.ndarray], fs_hz: float) -> np.ndarray:
         """Spectrograms ``(rows, n_bins, n_frames)`` of a batch of records."""
         return np.stack([self.record(x, speed, fs_hz)
-                         for x, speed in zip(signals[self.channel], signals[SPEED_CHANNEL])])
+                         for x, speed in zip(signals[self.channel], signals[self.channels[1]])])

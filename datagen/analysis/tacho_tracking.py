@@ -90,12 +90,17 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 
 from datagen.analysis._checks import as_signal, require_fs
+from datagen.analysis.order_tracking import shaft_angle
 from datagen.errors import ParameterError, require_int, require_range
 
 __all__ = [
-    "SPLINE_LEBESGUE", "SPLINE_SLOPE_GAIN", "angle_error_bound", "angle_from_pulses",
-    "pulse_times_from_train", "speed_from_pulses",
+    "ANGLE_CHANNELS", "SPLINE_LEBESGUE", "SPLINE_SLOPE_GAIN", "angle_error_bound",
+    "angle_from_pulses", "pulse_times_from_train", "record_angle", "record_speed",
+    "speed_from_pulses",
 ]
+
+ANGLE_CHANNELS = {"speed": "speed_hz", "tacho": "tacho"}
+"""The stored channel each source of shaft angle reads: the exact speed or the pulse train."""
 
 TWO_PI = 2.0 * math.pi
 SPLINE_LEBESGUE = 2.5
@@ -152,6 +157,34 @@ def speed_from_pulses(
 ) -> np.ndarray:
     """Shaft speed in Hz at the samples: the slope of :func:`angle_from_pulses` over 2 pi."""
     return _track(pulse_times_s, n_samples, fs_hz, pulses_per_rev)[1] / TWO_PI
+
+
+def record_angle(signal: np.ndarray, fs_hz: float, *, source: str = "speed",
+                 pulses_per_rev: int = 1) -> np.ndarray:
+    """The shaft angle of a record from its ``source`` channel (:data:`ANGLE_CHANNELS`).
+
+    ``"speed"``: :func:`~datagen.analysis.order_tracking.shaft_angle` of ``speed_hz`` (0 at the
+    first sample); ``"tacho"``: :func:`angle_from_pulses` of the 0/1 pulse train of
+    ``pulses_per_rev`` pulses per revolution (0 at the first pulse). Either is relative to its
+    own origin, which order tracking within one record does not need.
+    """
+    if source == "speed":
+        return shaft_angle(signal, fs_hz)
+    if source == "tacho":
+        return angle_from_pulses(pulse_times_from_train(signal, fs_hz), len(signal), fs_hz,
+                                 pulses_per_rev)
+    raise ParameterError("angle_source", source, f"one of {sorted(ANGLE_CHANNELS)}")
+
+
+def record_speed(signal: np.ndarray, fs_hz: float, *, source: str = "speed",
+                 pulses_per_rev: int = 1) -> np.ndarray:
+    """The shaft speed in Hz of a record from its ``source`` channel (see :func:`record_angle`)."""
+    if source == "speed":
+        return np.asarray(signal, dtype=np.float64)
+    if source == "tacho":
+        return speed_from_pulses(pulse_times_from_train(signal, fs_hz), len(signal), fs_hz,
+                                 pulses_per_rev)
+    raise ParameterError("angle_source", source, f"one of {sorted(ANGLE_CHANNELS)}")
 
 
 def angle_error_bound(

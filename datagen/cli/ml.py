@@ -18,7 +18,9 @@ def _train(args: argparse.Namespace) -> int:
 
     # --max-order is shared; without it each angle input keeps its own default
     band = {} if args.max_order is None else {"max_order": args.max_order}
+    band.update(_angle_source(args))
     if args.input == "time":
+        band = {}  # the time input reads no angle
         transform = SpectrogramTransform(channel=args.channel, window_s=args.window_s,
                                          hop_s=args.hop_s)
     elif args.input == "synchronous":
@@ -58,7 +60,7 @@ def _baseline(args: argparse.Namespace) -> int:
     from ml.metrics import format_table
 
     results = run_baselines(args.data, args.out, channel=args.channel, split_set=args.split_set,
-                            seed=args.seed, overwrite=args.overwrite)
+                            seed=args.seed, overwrite=args.overwrite, angle_source=args.angle)
     for splits in results.values():
         for metrics in splits.values():
             print(format_table(metrics))
@@ -74,6 +76,17 @@ def _prognose(args: argparse.Namespace) -> int:
     print(format_prognostics_table(results))
     print(f"wrote {args.out}")
     return 0
+
+
+def _angle_source(args: argparse.Namespace) -> dict[str, object]:
+    """The angle-source fields of an angle input: ``--angle``, and with ``tacho`` the pulses
+    per revolution that the dataset's file metadata records."""
+    if args.angle == "speed":
+        return {}
+    from datagen.dataset.reader import open_dataset
+
+    pulses = open_dataset(args.data).file_metadata.get("tacho_pulses_per_rev", 1)
+    return {"angle_source": "tacho", "pulses_per_rev": int(pulses)}
 
 
 def _add_device(p) -> None:
@@ -152,6 +165,8 @@ def add_ml_commands(sub) -> None:
 
 def _add_common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--channel", default="accel_pinion_y", help="vibration channel to use")
+    p.add_argument("--angle", choices=["speed", "tacho"], default="speed",
+                   help="shaft angle from the exact speed_hz channel or from the tacho pulses")
     p.add_argument("--split-set", metavar="NAME",
                    help="assign splits by the specimen lists of DATA/splits/NAME.json")
     p.add_argument("--overwrite", action="store_true", help="replace a run already in --out")

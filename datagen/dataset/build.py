@@ -53,6 +53,7 @@ from datagen.dataset.scenario import (
     record,
     sample_grid,
     sample_label,
+    simulated_channels,
 )
 from datagen.dataset.files import atomic_write_text
 from datagen.dataset.manifest import MANIFEST_NAME, ManifestEntry, read_manifest, write_manifest
@@ -159,7 +160,7 @@ class SampleRenderer:
         sample = draw_sample(self.config, specimen, index=index)
         table = self._table or specimen.mesh_table(sample.crack)
         response = simulate(physics_scenario(specimen, sample, table), self.grid,
-                            outputs=self.config.signal.channels,
+                            outputs=simulated_channels(self.config),
                             acquisition=acquisition_chain(self.config),
                             max_step_s=self.config.signal.max_step_s)
         middle = time.perf_counter()
@@ -190,8 +191,11 @@ class SampleRenderer:
 
 
 def file_metadata(config: Config, digest: str) -> dict[str, object]:
-    """Metadata shared by every shard of a dataset (``write_shard`` prefixes ``datagen.``)."""
+    """Metadata shared by every shard of a dataset (``write_shard`` prefixes ``datagen.``);
+    ``tacho_pulses_per_rev`` only where a ``tacho`` channel is stored."""
     pair = config.gears
+    tacho = ({"tacho_pulses_per_rev": config.tacho.pulses_per_rev}
+             if "tacho" in config.signal.channels else {})
     return {
         "config_hash": digest,
         "generator_version": datagen.__version__,
@@ -202,6 +206,7 @@ def file_metadata(config: Config, digest: str) -> dict[str, object]:
         "class_names": list(config.class_names),
         "mesh_order": pair.teeth_pinion,
         "teeth_gear": pair.teeth_gear,
+        **tacho,
     }
 
 

@@ -64,6 +64,7 @@ from datagen.dataset.distributions import (
 )
 from datagen.dataset.config_gears import PRESET_NAMES, GearsConfig, preset_values, scattered
 from datagen.dataset.gears import check_gears, depth_limit_m
+from datagen.errors import ParameterError
 from datagen.physics.acquisition import ANTI_ALIAS
 from datagen.physics.gear_errors import GRADES
 from datagen.dataset.config_tables import (
@@ -84,6 +85,8 @@ from datagen.dataset.config_tables import (
     SignalConfig,
     SpecimenConfig,
     SplitConfig,
+    TACHO_CHANNEL,
+    TachoConfig,
 )
 
 __all__ = [
@@ -101,6 +104,7 @@ class Config(Table):
 
     dataset: DatasetConfig = table(DatasetConfig, "dataset size and seed")
     signal: SignalConfig = table(SignalConfig, "sampling")
+    tacho: TachoConfig = table(TachoConfig, "the tacho channel's pulses")
     crack: CrackConfig = table(CrackConfig, "crack bands and angle")
     classes: tuple[ClassConfig, ...] = Field(
         DEFAULT_CLASSES, min_length=1,
@@ -142,6 +146,7 @@ class Config(Table):
         _check_signal(self)
         _check_grades(self)
         _check_growth(self)
+        _check_tacho(self)
         return self
 
     def conditions(self, regime: int | None = None) -> tuple[OperatingConfig, NoiseConfig]:
@@ -284,6 +289,26 @@ def _check_grades(config: Config) -> None:
                           "or { choice = [...] }")
 
 
+def _check_tacho(config: Config) -> None:
+    from datagen.physics.speed import ConstantSpeed
+    from datagen.physics.tacho import Tachometer
+
+    tacho, sig = config.tacho, config.signal
+    if TACHO_CHANNEL not in sig.channels:
+        if tacho != TachoConfig():
+            raise ConfigError("tacho", tacho.model_dump(),
+                              "left out unless signal.channels holds 'tacho'")
+        return
+    meter = Tachometer(pulses_per_rev=tacho.pulses_per_rev, jitter_s=tacho.jitter_s)
+    for _, op in _operating_tables(config):
+        top_hz = _speed_extremes_hz(op, sig)[1]
+        try:
+            meter.check_rate(ConstantSpeed(mean_hz=top_hz), sig.fs_hz)
+        except ParameterError as error:
+            raise ConfigError("tacho.pulses_per_rev", tacho.pulses_per_rev,
+                              error.allowed) from None
+
+
 def _check_growth(config: Config) -> None:
     growth = config.growth
     if not growth.enabled:
@@ -377,7 +402,7 @@ def config_data(config: Config) -> dict:
 
     A regime's unset override keys are left out, and so are an empty ``regimes`` array, a
     ``[growth]`` table that is not enabled, a ``[gears]`` table of the default set (tian-2004
-    as it is) and an empty ``[specimen.gears]``, so configs without them keep the data (and the
+    as it is), an empty ``[specimen.gears]`` and ``[tacho]`` without a ``tacho`` channel, so configs without them keep the data (and the
     :func:`config_hash`) they had before they existed.
     """
     data = config.model_dump(mode="json", exclude_none=True)
@@ -389,6 +414,8 @@ def config_data(config: Config) -> dict:
         del data["gears"]
     if not data["specimen"]["gears"]:
         del data["specimen"]["gears"]
+    if TACHO_CHANNEL not in config.signal.channels:
+        del data["tacho"]
     return data
 
 

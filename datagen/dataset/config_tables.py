@@ -46,6 +46,8 @@ RANDOM_COMPONENTS = 16
 """Sine terms of a random speed profile (:meth:`datagen.physics.speed.RandomSpeed.draw`)."""
 SPLITS = ("train", "validation", "test")
 ACQUISITIONS = ("anti_aliased", "box_average")
+TACHO_CHANNEL = "tacho"
+"""The pulse-train channel (not a simulated output: :mod:`datagen.physics.tacho` makes it)."""
 SPLIT_SIDES = ("train", "test", "none")
 """Sides of a regime in a cross-condition split set: the train (and validation) pool, the
 test split, or left out."""
@@ -79,9 +81,11 @@ class SignalConfig(Table):
         1.0, "recorded duration of each sample")
     settle_s: Annotated[float, Real(0.0, 10.0, unit="s")] = key(
         0.05, "simulated start-up discarded before the record")
-    channels: Annotated[tuple[str, ...], Names(OUTPUT_NAMES)] = key(
+    channels: Annotated[tuple[str, ...], Names((*OUTPUT_NAMES, TACHO_CHANNEL))] = key(
         ("accel_pinion_y", "speed_hz"),
-        "stored signals; accel_* pass the sensor (transfer path + noise), others are exact")
+        "stored signals; accel_* pass the sensor (transfer path + noise), tacho is the pulse "
+        "train of [tacho], the others are exact (leave speed_hz out to withhold the ideal "
+        "tachometer)")
     acquisition: Annotated[str, OneOf(ACQUISITIONS)] = key(
         "anti_aliased", "how accel_* are sampled: anti_aliased (elliptic prefilter integrated "
                         "exactly, flat to 0.4 fs, aliases >= 100 dB down from 0.6 fs) or "
@@ -89,6 +93,18 @@ class SignalConfig(Table):
     max_step_s: Annotated[float, Real(1e-6, 5e-5, unit="s")] = key(
         5e-5, "longest solver step (error ~ step^4: 5e-5 leaves lines ~1e-4 of the strongest, "
               "1.25e-5 ~2e-6, at 4x the cost)")
+
+
+class TachoConfig(Table):
+    """The ``tacho`` channel: a 0/1 train with a 1 at the first sample at or after each pulse of
+    a once-per-revolution key phasor or an N-line encoder on the pinion shaft, with Gaussian
+    timing jitter (:mod:`datagen.physics.tacho`); only with ``tacho`` in ``signal.channels``."""
+
+    _path: ClassVar[str] = "tacho."
+    pulses_per_rev: Annotated[int, Integer(1, 65536)] = key(
+        1, "pulses per pinion revolution N (1: key phasor; e.g. 60 or 1024: encoder)")
+    jitter_s: Annotated[float, Real(0.0, 5e-4, unit="s")] = key(
+        0.0, "standard deviation of each pulse's timing jitter")
 
 
 class CrackConfig(Table):

@@ -45,7 +45,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from datagen.dataset.config import RANDOM_COMPONENTS, Config
-from datagen.dataset.config_tables import OperatingConfig
+from datagen.dataset.config_tables import TACHO_CHANNEL, OperatingConfig
 from datagen.dataset.gears import draw_gears
 from datagen.dataset.life import LifeDraw, LifePoint, draw_life, label_of_ratio, life_point
 from datagen.physics.acquisition import ANTI_ALIAS, BOX_AVERAGE, AntiAliasFilter, BoxAverage
@@ -56,6 +56,7 @@ from datagen.physics.geometry import GearPair
 from datagen.physics.mesh_table import MeshTable
 from datagen.physics.noise import BackgroundNoise, Tone
 from datagen.physics.sensor import Sensor, TransferPath
+from datagen.physics.tacho import Tachometer
 from datagen.physics.speed import (
     ConstantLoad,
     ConstantSpeed,
@@ -73,7 +74,7 @@ SPECIMEN_STREAM, SAMPLE_STREAM, SPLIT_STREAM, REGIME_STREAM, SPLIT_SET_STREAM = 
 CHANNEL_UNITS = {
     "accel_pinion_x": "m/s^2", "accel_pinion_y": "m/s^2",
     "accel_gear_x": "m/s^2", "accel_gear_y": "m/s^2",
-    "dte": "m", "speed_hz": "Hz", "angle_rad": "rad", "mesh_stiffness": "N/m",
+    "dte": "m", "speed_hz": "Hz", "angle_rad": "rad", "mesh_stiffness": "N/m", "tacho": "1",
 }
 """Unit of every channel a config may store."""
 
@@ -132,6 +133,7 @@ class Sample:
     snr_db: float
     color_alpha: float
     noise_seed: np.random.SeedSequence
+    tacho_seed: np.random.SeedSequence | None = None  # the tacho channel's timing jitter
     point: LifePoint | None = None  # with [growth]: where in its specimen's life it is taken
 
     @property
@@ -252,7 +254,8 @@ def draw_sample(config: Config, specimen: Specimen, *, index: int) -> Sample:
     """
     k = specimen.specimen_id - specimen.label * config.dataset.specimens_per_class
     sequence = seed_sequence(config, SAMPLE_STREAM, specimen.label, k, index)
-    condition_seed, noise_seed = sequence.spawn(2)
+    # a third child for the tachometer's jitter: spawning it leaves the first two as they were
+    condition_seed, noise_seed, tacho_seed = sequence.spawn(3)
     rng = np.random.default_rng(condition_seed)
     op, noise = config.conditions(specimen.regime)
     kind = op.profile.sample(rng)
@@ -278,7 +281,7 @@ def draw_sample(config: Config, specimen: Specimen, *, index: int) -> Sample:
         seed=int(sequence.generate_state(1, np.uint64)[0] >> np.uint64(1)),
         profile_kind=kind, profile=profile, mean_speed_hz=mean_hz, fluctuation=fluctuation,
         load=load, load_nm=load_nm, snr_db=snr_db, color_alpha=color_alpha, noise_seed=noise_seed,
-        point=point,
+        tacho_seed=tacho_seed, point=point,
     )
 
 
@@ -313,6 +316,11 @@ def sample_grid(config: Config) -> SampleGrid:
     """The output sampling of every sample."""
     sig = config.signal
     return SampleGrid(fs_hz=sig.fs_hz, duration_s=sig.duration_s, settle_s=sig.settle_s)
+
+
+def simulated_channels(config: Config) -> tuple[str, ...]:
+    """The stored channels the simulation gives (all but the tacho, which the tachometer makes)."""
+    return tuple(name for name in config.signal.channels if name != TACHO_CHANNEL)
 
 
 def acquisition_chain(config: Config) -> AntiAliasFilter | BoxAverage:
@@ -352,5 +360,12 @@ def record(config: Config, specimen: Specimen, sample: Sample, response: Respons
     rng = np.random.default_rng(sample.noise_seed)
     fs_hz = config.signal.fs_hz
     return {name: (sensor.record(response[name], fs_hz, rng) if name.startswith("accel_")
+                   else _tacho(config, sample) if name == TACHO_CHANNEL
                    else response[name].astype(np.float32))
             for name in config.signal.channels}
+
+
+def _tacho(config: Config, sample: Sample) -> np.ndarray:
+    meter = Tachometer(pulses_per_rev=config.tacho.pulses_per_rev, jitter_s=config.tacho.jitter_s)
+    rng = np.random.default_rng(sample.tacho_seed) if meter.jitter_s > 0 else None
+    return meter.record_train(sample.profile, sample_grid(config), rng)

@@ -158,7 +158,7 @@ def test_int_given_for_a_float_key_is_a_float():
      "'random'], got ['ramp', 'spiral']"),
     ({"operating": {"profile": {"choice": ["ramp", "random"], "weights": [1]}}},
      "operating.profile.weights: must be 2 numbers >= 0, one per choice, with a positive sum"),
-    ({"signal": {"channels": ["accel_pinion_y", "tacho"]}}, "signal.channels: must be a non-empty "
+    ({"signal": {"channels": ["accel_pinion_y", "encoder"]}}, "signal.channels: must be a non-empty "
      "list of distinct names from ['accel_pinion_x'"),
     ({"signal": 3}, "signal: must be a table ([signal]), got 3"),
     ({"classes": []}, "classes: must be a non-empty array of tables ([[classes]]), got []"),
@@ -262,7 +262,8 @@ def test_datagen_config_lists_every_key_with_type_default_and_range(capsys):
     keys = list(_leaf_keys(config_data(parse_config({
         "regimes": [{"name": "a"}], "noise": {"tones": [{"frequency_hz": 50, "level_db": -20}]},
         "growth": {"enabled": True}, "gears": {"preset": "chen-shao-2011"},
-        "specimen": {"gears": {"face_width_m": {"uniform": [0.0199, 0.0201]}}}}))))
+        "specimen": {"gears": {"face_width_m": {"uniform": [0.0199, 0.0201]}}},
+        "signal": {"channels": ["accel_pinion_y", "tacho"]}}))))
     assert len(keys) == len(reference_rows()) > 30
     for row in reference_rows():
         assert row.key in keys
