@@ -187,6 +187,11 @@ def write_release_card(
         _versions(config, plan.config_hash, version, content_hash),
         _regenerate(),
     ]
+    return write_sections(root, front_matter, sections)
+
+
+def write_sections(root: str | os.PathLike, front_matter: dict, sections: list[str]) -> Path:
+    """Write a release card: ``front_matter``, then the Markdown ``sections`` a blank line apart."""
     body = "\n\n".join(section.rstrip("\n") for section in sections) + "\n"
     return write_card(root, front_matter=front_matter, body=body)
 

@@ -13,13 +13,13 @@ from pathlib import Path
 
 import datagen
 from datagen.dataset.card import (
-    TAGS, data_files, files_by_split, growth_text, size_category, write_card,
+    TAGS, data_files, files_by_split, growth_text, size_category,
 )
 from datagen.dataset.config import SPLITS
 from datagen.dataset.manifest import ManifestEntry
 from datagen.dataset.plan import Plan
 from datagen.dataset.splits import SplitSet
-from datagen.release.card import _columns, _making, _regenerate, _versions
+from datagen.release.card import _columns, _making, _regenerate, _versions, write_sections
 from datagen.release.prognostics import REFERENCE, SUMMARY_METRICS
 
 GROWTH_REFERENCES = (
@@ -70,8 +70,7 @@ def write_prognostics_card(root: str | os.PathLike, plan: Plan, entries: list[Ma
         _versions(config, plan.config_hash, version, content_hash),
         _regenerate(),
     ]
-    body = "\n\n".join(section.rstrip("\n") for section in sections) + "\n"
-    return write_card(root, front_matter=front_matter, body=body)
+    return write_sections(root, front_matter, sections)
 
 
 def _intro(plan: Plan, rows: int, version: str, content_hash: str) -> str:
