@@ -28,8 +28,8 @@ import pandas as pd
 from datagen.dataset.files import atomic_write_text
 from datagen.dataset.reader import open_dataset
 from datagen.errors import ParameterError, require_int
-from ml.baselines import _versions, indicator_table
-from ml.data import SPEED_CHANNEL, dataset_hash
+from ml.baselines import _versions, check_channels, indicator_table
+from ml.data import dataset_hash
 from ml.metrics import pyplot, save_png
 from ml.rul_metrics import ALPHA, rul_metrics
 from ml.rul_predictors import LIFE, PREDICTORS, fit_predictors, life_rows
@@ -92,13 +92,16 @@ def prognose(table: pd.DataFrame, features: list[str], *, seed: int = 0) -> dict
 
 def run_prognostics(dataset_root: str | os.PathLike, out_dir: str | os.PathLike, *,
                     channel: str = "accel_pinion_y", seed: int = 0, progress: bool = False,
-                    features_dir: str | os.PathLike | None = None) -> dict[str, object]:
+                    features_dir: str | os.PathLike | None = None,
+                    angle_source: str = "speed") -> dict[str, object]:
     """Run :func:`prognose` on a built growth dataset and write its results to ``out_dir``.
 
-    The features are the :func:`~ml.baselines.indicator_table` of ``channel``, computed once
-    and cached in ``features_dir`` (default ``out_dir``) under the dataset's content hash, so
-    runs of several seeds can share them; splits are the ``split`` column. Returns the results of :func:`prognose` with ``dataset_hash``, ``channel`` and
-    ``versions`` added.
+    The features are the :func:`~ml.baselines.indicator_table` of ``channel`` with the shaft
+    angle from ``angle_source`` (``"speed"`` or ``"tacho"``), computed once and cached in
+    ``features_dir`` (default ``out_dir``) under the dataset's content hash, so runs of several
+    seeds can share them; splits are the ``split`` column. Returns the results of
+    :func:`prognose` with ``dataset_hash``, ``channel``, ``angle_source`` and ``versions``
+    added.
     """
     root, out = Path(dataset_root), Path(out_dir)
     require_int("seed", seed, 0)
@@ -109,16 +112,15 @@ def run_prognostics(dataset_root: str | os.PathLike, out_dir: str | os.PathLike,
     if missing:
         raise ParameterError("dataset_root", f"{root} without columns {missing}",
                              "a run-to-failure (growth) dataset")
-    for name in (channel, SPEED_CHANNEL):
-        if name not in dataset.channels:
-            raise ParameterError("channel", name, f"one of {list(dataset.channels)}")
+    check_channels(dataset, channel, angle_source)
     data_hash = dataset_hash(root)
     cache = out if features_dir is None else Path(features_dir)
-    features = _cached_features(dataset, cache, channel, data_hash, progress)
+    features = _cached_features(dataset, cache, channel, data_hash, progress, angle_source)
     table = pd.concat([dataset.metadata[list(COLUMNS)].reset_index(drop=True), features],
                       axis=1)
     results = prognose(table, list(features.columns), seed=seed)
     results.update(dataset_hash=data_hash, data=str(root.resolve()), channel=channel,
+                   angle_source=angle_source,
                    versions=_versions(dataset.file_metadata))
     write_json(out / "prognostics.json", {"kind": "prognostics", **{
         k: v for k, v in results.items() if k != "predictions"}})
@@ -188,16 +190,19 @@ def _check_table(table: pd.DataFrame, features: list[str]) -> dict[str, pd.DataF
 
 
 def _cached_features(dataset, out: Path, channel: str, data_hash: str,
-                     progress: bool) -> pd.DataFrame:
+                     progress: bool, angle_source: str) -> pd.DataFrame:
     """The indicator table from ``out``'s cache when it is of this dataset, else computed."""
-    path, info_path = out / f"features-{channel}.parquet", out / f"features-{channel}.json"
+    name = channel if angle_source == "speed" else f"{channel}-{angle_source}"
+    path, info_path = out / f"features-{name}.parquet", out / f"features-{name}.json"
     info = json.loads(info_path.read_text()) if info_path.is_file() else {}
     if info.get("dataset_hash") == data_hash and path.is_file():
         return pd.read_parquet(path)
-    features = indicator_table(dataset, channel=channel, progress=progress)
+    features = indicator_table(dataset, channel=channel, progress=progress,
+                               angle_source=angle_source)
     out.mkdir(parents=True, exist_ok=True)
     features.to_parquet(path, index=False)
     write_json(info_path, {"dataset_hash": data_hash, "channel": channel,
+                           "angle_source": angle_source,
                            "n_rows": len(features)})
     return features
 

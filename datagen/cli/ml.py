@@ -72,7 +72,7 @@ def _prognose(args: argparse.Namespace) -> int:
     from ml.prognostics import format_prognostics_table, run_prognostics
 
     results = run_prognostics(args.data, args.out, channel=args.channel, seed=args.seed,
-                              progress=True)
+                              progress=True, angle_source=args.angle)
     print(format_prognostics_table(results))
     print(f"wrote {args.out}")
     return 0
@@ -160,6 +160,8 @@ def add_ml_commands(sub) -> None:
                    help="folder to write (its feature cache is reused)")
     p.add_argument("--seed", type=int, default=0, help="regressor seed")
     p.add_argument("--channel", default="accel_pinion_y", help="vibration channel to use")
+    p.add_argument("--angle", choices=["speed", "tacho"], default="speed",
+                   help="shaft angle from the exact speed_hz channel or from the tacho pulses")
     p.set_defaults(func=_prognose)
 
 

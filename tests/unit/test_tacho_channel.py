@@ -114,3 +114,23 @@ def test_a_dataset_may_withhold_the_ideal_speed(tmp_path):
     assert len(indicator_table(dataset, channel="accel_pinion_y", angle_source="tacho")) == len(dataset.metadata)
     with pytest.raises(ParameterError, match="channel: must be one of"):
         indicator_table(dataset, channel="accel_pinion_y")
+
+
+def test_the_prognostics_baseline_reads_the_angle_from_the_pulses(tmp_path):
+    from ml.prognostics import run_prognostics
+
+    config = parse_config({
+        "dataset": {"specimens_per_class": 5, "samples_per_specimen": 30, "seed": 2},
+        "signal": {"duration_s": 0.25, "channels": ["accel_pinion_y", "tacho"]},
+        "operating": {"load_nm": {"uniform": [380.0, 450.0]}},
+        "growth": {"enabled": True, "initial_ratio": {"uniform": [0.1, 0.15]},
+                   "record_interval_cycles": 2e4},
+        "output": {"shard_size": 30},
+    })
+    assert build(config, out=tmp_path / "lives").complete
+    results = run_prognostics(tmp_path / "lives", tmp_path / "run", angle_source="tacho")
+    assert results["angle_source"] == "tacho"
+    assert (tmp_path / "run" / "features-accel_pinion_y-tacho.parquet").is_file()
+    assert set(results["metrics"]) >= {"constant_mean", "health_indicator", "regressor"}
+    with pytest.raises(ParameterError, match="channel: must be one of"):
+        run_prognostics(tmp_path / "lives", tmp_path / "run2")  # no speed_hz stored
