@@ -138,10 +138,18 @@ def _results(results: dict | None) -> str:
         "",
         prognostics_table(results),
     ]
-    verdicts = [f"`{name}` {'beats' if all(v.values()) else 'does not beat'} `{REFERENCE}` "
-                f"on {' and '.join(k for k, ok in v.items() if ok) or 'neither'} metric"
-                for name, v in results["reference"].items()]
-    lines += ["", "; ".join(verdicts) + " (RMSE and PHM08 sum).", "",
+    words = {"rmse_cycles": "RUL RMSE", "phm08_score": "the PHM08 sum"}
+    verdicts = []
+    for name, won in results["reference"].items():
+        wins = [words[k] for k, ok in won.items() if ok]
+        losses = [words[k] for k, ok in won.items() if not ok]
+        verdicts.append(f"`{name}` beats `{REFERENCE}` on {' and '.join(wins) or 'nothing'}"
+                        + (f" and not on {' and '.join(losses)}" if wins and losses else ""))
+    spread = all(stats["std"] == 0 for scores in results["summary"].values()
+                 for stats in scores.values())
+    lines += ["", "; ".join(verdicts) + "."
+              + (" The spread over seeds is 0: at these settings no fit draws from its seed."
+                 if spread else ""), "",
               f"Times on {results['environment']['cpus']} CPUs: build {timing['build']:.0f} s, "
               f"indicator features {timing['features']:.0f} s, fits and scoring "
               f"{timing['fits']:.0f} s. Per-seed outputs, with a figure per test life (true and "
