@@ -135,10 +135,7 @@ def regular_signal(
 
     References
     ----------
-    .. [2] J. J. Zakrajsek, D. P. Townsend, H. J. Decker, "An analysis of gear fault detection
-       methods as applied to pitting fatigue failure data", NASA TM-105950, 1993.
-    .. [3] M. Lebold, K. McClintic, R. Campbell, C. Byington, K. Maynard, "Review of vibration
-       analysis methods for gearbox diagnostics and prognostics", Proc. MFPT 54, 2000, 623-634.
+    Zakrajsek et al. 1993 [2]; Lebold et al. 2000 [3] (the module's references).
 
     Examples
     --------
@@ -165,10 +162,7 @@ def residual_signal(
 
     References
     ----------
-    .. [2] J. J. Zakrajsek, D. P. Townsend, H. J. Decker, "An analysis of gear fault detection
-       methods as applied to pitting fatigue failure data", NASA TM-105950, 1993.
-    .. [3] M. Lebold, K. McClintic, R. Campbell, C. Byington, K. Maynard, "Review of vibration
-       analysis methods for gearbox diagnostics and prognostics", Proc. MFPT 54, 2000, 623-634.
+    Zakrajsek et al. 1993 [2]; Lebold et al. 2000 [3] (the module's references).
 
     Examples
     --------
@@ -196,10 +190,7 @@ def difference_signal(
 
     References
     ----------
-    .. [1] J. R. Stewart, "Some useful data analysis techniques for gearbox diagnostics", Report
-       MHM/R/10/77, ISVR, University of Southampton, 1977.
-    .. [3] M. Lebold, K. McClintic, R. Campbell, C. Byington, K. Maynard, "Review of vibration
-       analysis methods for gearbox diagnostics and prognostics", Proc. MFPT 54, 2000, 623-634.
+    Stewart 1977 [1]; Lebold et al. 2000 [3] (the module's references).
 
     Examples
     --------

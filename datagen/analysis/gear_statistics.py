@@ -90,8 +90,7 @@ def kurtosis(x: np.ndarray, *, reference_variance: float | None = None) -> float
 
     References
     ----------
-    .. [3] M. Lebold, K. McClintic, R. Campbell, C. Byington, K. Maynard, "Review of vibration
-       analysis methods for gearbox diagnostics and prognostics", Proc. MFPT 54, 2000, 623-634.
+    Lebold et al. 2000 [3] (the module's references).
 
     Examples
     --------
@@ -106,8 +105,7 @@ def crest_factor(x: np.ndarray) -> float:
 
     References
     ----------
-    .. [3] M. Lebold, K. McClintic, R. Campbell, C. Byington, K. Maynard, "Review of vibration
-       analysis methods for gearbox diagnostics and prognostics", Proc. MFPT 54, 2000, 623-634.
+    Lebold et al. 2000 [3] (the module's references).
 
     Examples
     --------
@@ -145,10 +143,7 @@ def fm0(tsa: np.ndarray, *, mesh_order: int, max_order: int | None = None,
 
     References
     ----------
-    .. [1] J. R. Stewart, "Some useful data analysis techniques for gearbox diagnostics", Report
-       MHM/R/10/77, ISVR, University of Southampton, 1977.
-    .. [3] M. Lebold, K. McClintic, R. Campbell, C. Byington, K. Maynard, "Review of vibration
-       analysis methods for gearbox diagnostics and prognostics", Proc. MFPT 54, 2000, 623-634.
+    Stewart 1977 [1]; Lebold et al. 2000 [3] (the module's references).
 
     Examples
     --------
@@ -172,10 +167,7 @@ def fm4(tsa: np.ndarray, *, mesh_order: int, max_order: int | None = None,
 
     References
     ----------
-    .. [1] J. R. Stewart, "Some useful data analysis techniques for gearbox diagnostics", Report
-       MHM/R/10/77, ISVR, University of Southampton, 1977.
-    .. [3] M. Lebold, K. McClintic, R. Campbell, C. Byington, K. Maynard, "Review of vibration
-       analysis methods for gearbox diagnostics and prognostics", Proc. MFPT 54, 2000, 623-634.
+    Stewart 1977 [1]; Lebold et al. 2000 [3] (the module's references).
     """
     return kurtosis(difference_signal(_as_tsa(tsa), mesh_order=mesh_order, max_order=max_order,
                                       n_harmonics=n_harmonics))
@@ -189,10 +181,7 @@ def m6a(tsa: np.ndarray, *, mesh_order: int, max_order: int | None = None) -> fl
 
     References
     ----------
-    .. [3] M. Lebold, K. McClintic, R. Campbell, C. Byington, K. Maynard, "Review of vibration
-       analysis methods for gearbox diagnostics and prognostics", Proc. MFPT 54, 2000, 623-634.
-    .. [7] P. D. Samuel, D. J. Pines, "A review of vibration-based techniques for helicopter
-       transmission diagnostics", J. Sound Vib. 282 (2005) 475-508.
+    Lebold et al. 2000 [3]; Samuel & Pines 2005 [7] (the module's references).
     """
     return _difference_moment(tsa, 6, mesh_order=mesh_order, max_order=max_order)
 
@@ -204,10 +193,7 @@ def m8a(tsa: np.ndarray, *, mesh_order: int, max_order: int | None = None) -> fl
 
     References
     ----------
-    .. [3] M. Lebold, K. McClintic, R. Campbell, C. Byington, K. Maynard, "Review of vibration
-       analysis methods for gearbox diagnostics and prognostics", Proc. MFPT 54, 2000, 623-634.
-    .. [7] P. D. Samuel, D. J. Pines, "A review of vibration-based techniques for helicopter
-       transmission diagnostics", J. Sound Vib. 282 (2005) 475-508.
+    Lebold et al. 2000 [3]; Samuel & Pines 2005 [7] (the module's references).
     """
     return _difference_moment(tsa, 8, mesh_order=mesh_order, max_order=max_order)
 
@@ -239,12 +225,7 @@ def na4(tsa: np.ndarray, *, mesh_order: int, max_order: int | None = None,
 
     References
     ----------
-    .. [2] J. J. Zakrajsek, D. P. Townsend, H. J. Decker, "An analysis of gear fault detection
-       methods as applied to pitting fatigue failure data", NASA TM-105950, 1993.
-    .. [3] M. Lebold, K. McClintic, R. Campbell, C. Byington, K. Maynard, "Review of vibration
-       analysis methods for gearbox diagnostics and prognostics", Proc. MFPT 54, 2000, 623-634.
-    .. [5] H. J. Decker, "Crack detection for aerospace quality spur gears", NASA TM-2002-211492,
-       2002.
+    Zakrajsek et al. 1993 [2]; Lebold et al. 2000 [3]; Decker 2002 [5] (the module's references).
     """
     residual = residual_signal(_as_tsa(tsa), mesh_order=mesh_order, max_order=max_order,
                                n_harmonics=n_harmonics)
@@ -272,10 +253,7 @@ def nb4(tsa: np.ndarray, *, mesh_order: int, max_order: int | None = None,
 
     References
     ----------
-    .. [3] M. Lebold, K. McClintic, R. Campbell, C. Byington, K. Maynard, "Review of vibration
-       analysis methods for gearbox diagnostics and prognostics", Proc. MFPT 54, 2000, 623-634.
-    .. [5] H. J. Decker, "Crack detection for aerospace quality spur gears", NASA TM-2002-211492,
-       2002.
+    Lebold et al. 2000 [3]; Decker 2002 [5] (the module's references).
 
     Examples
     --------
@@ -306,8 +284,7 @@ def energy_ratio(tsa: np.ndarray, *, mesh_order: int, max_order: int | None = No
 
     References
     ----------
-    .. [3] M. Lebold, K. McClintic, R. Campbell, C. Byington, K. Maynard, "Review of vibration
-       analysis methods for gearbox diagnostics and prognostics", Proc. MFPT 54, 2000, 623-634.
+    Lebold et al. 2000 [3] (the module's references).
 
     Examples
     --------
@@ -328,8 +305,7 @@ def sideband_level_factor(tsa: np.ndarray, *, mesh_order: int) -> float:
 
     References
     ----------
-    .. [3] M. Lebold, K. McClintic, R. Campbell, C. Byington, K. Maynard, "Review of vibration
-       analysis methods for gearbox diagnostics and prognostics", Proc. MFPT 54, 2000, 623-634.
+    Lebold et al. 2000 [3] (the module's references).
 
     Examples
     --------
@@ -369,10 +345,7 @@ def sideband_energy_ratio(
 
     References
     ----------
-    .. [3] M. Lebold, K. McClintic, R. Campbell, C. Byington, K. Maynard, "Review of vibration
-       analysis methods for gearbox diagnostics and prognostics", Proc. MFPT 54, 2000, 623-634.
-    .. [6] J. Hanna, C. Hatch, M. Kalb, A. Weiss, H. Luo, "Detection of wind turbine gear tooth
-       defects using sideband energy ratio", China Wind Power 2011, Beijing, 2011.
+    Lebold et al. 2000 [3]; Hanna et al. 2011 [6] (the module's references).
 
     Examples
     --------
@@ -411,8 +384,7 @@ def tooth_energy_peak(signal: np.ndarray, *, mesh_order: int) -> float:
 
     References
     ----------
-    .. [3] M. Lebold, K. McClintic, R. Campbell, C. Byington, K. Maynard, "Review of vibration
-       analysis methods for gearbox diagnostics and prognostics", Proc. MFPT 54, 2000, 623-634.
+    Lebold et al. 2000 [3] (the module's references).
 
     Examples
     --------
@@ -448,8 +420,7 @@ def revolution_variance(revolutions: np.ndarray) -> float:
 
     References
     ----------
-    .. [3] M. Lebold, K. McClintic, R. Campbell, C. Byington, K. Maynard, "Review of vibration
-       analysis methods for gearbox diagnostics and prognostics", Proc. MFPT 54, 2000, 623-634.
+    Lebold et al. 2000 [3] (the module's references).
 
     Examples
     --------
@@ -478,8 +449,7 @@ def noise_floor(revolutions: np.ndarray) -> float:
 
     References
     ----------
-    .. [3] M. Lebold, K. McClintic, R. Campbell, C. Byington, K. Maynard, "Review of vibration
-       analysis methods for gearbox diagnostics and prognostics", Proc. MFPT 54, 2000, 623-634.
+    Lebold et al. 2000 [3] (the module's references).
 
     Examples
     --------
