@@ -215,16 +215,19 @@ class SpectrogramDataset(torch.utils.data.Dataset):
         The scalar columns of the ``n`` rows, in the same order.
     input_frames : int, optional
         Frames per model input; None for the whole record.
+    circular : bool
+        The frames wrap around one revolution (a circular shift of a row is a row too).
     """
 
     def __init__(self, inputs: np.ndarray, labels: np.ndarray, metadata: pd.DataFrame,
-                 input_frames: int | None = None) -> None:
+                 input_frames: int | None = None, circular: bool = False) -> None:
         self.inputs = torch.from_numpy(np.ascontiguousarray(inputs, dtype=np.float32))
         self.labels = torch.from_numpy(np.array(labels, dtype=np.int64))
         self.metadata = metadata.reset_index(drop=True)
         self.n_frames = torch.from_numpy(
             (~np.isnan(inputs[:, 0, :])).sum(axis=1).astype(np.int64))
         self.input_frames = input_frames
+        self.circular = circular
 
     def __len__(self) -> int:
         return len(self.labels)
@@ -277,7 +280,8 @@ class SpectrogramSet:
         metadata = self.metadata(split)
         return SpectrogramDataset(normalization(self.log_spectrograms(split)),
                                   metadata["label"].to_numpy(), metadata,
-                                  input_frames=self.transform.input_frames)
+                                  input_frames=self.transform.input_frames,
+                                  circular=getattr(self.transform, "circular", False))
 
     def _rows(self, split: str) -> np.ndarray:
         return split_rows(self.dataset.metadata, self.assignment, split)

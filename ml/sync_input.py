@@ -5,14 +5,27 @@ over all whole revolutions of a record (the time-synchronous average, TSA, Lebol
 what is not periodic in the shaft revolution falls by ``1 / sqrt(n_revs)``; removing the mesh
 harmonics leaves the residual, where a local tooth fault stands out [1]_. A short-time spectrum
 along the angle of that one revolution, taken circularly (the TSA is periodic), puts the
-impulse in a broadband stripe at the cracked tooth's angle: orders on one axis, angle within
-the revolution on the other. Every record gives the same shape, whatever its speed and length.
+impulse in a broadband stripe at the cracked tooth's angle: the spectral axis on one side, angle
+within the revolution on the other. Every record gives the same shape, whatever its speed and
+length.
+
+The spectral axis is orders (the default), frequency, or both stacked. The vibration a sensor
+records is the mesh excitation, fixed in orders, through the structure's transfer path, fixed
+in Hz (its resonances ring at the same frequencies whatever the speed [2]_); the crack's
+impulse is broadband,
+so what it shows is mostly the transfer path: the resonances it rings. On the order axis those
+move with the speed (a 4 kHz resonance is order 400 at 10 Hz and 133 at 30 Hz), so a model
+trained at some speeds meets the ringing in unseen bins at others. On the frequency axis,
+order bins mapped to Hz with the record's mean shaft speed, they stay in their bins while the
+frames stay locked to the angle.
 
 References
 ----------
 .. [1] M. Lebold, K. McClintic, R. Campbell, C. Byington, K. Maynard, "Review of vibration
    analysis methods for gearbox diagnostics and prognostics", Proc. 54th Meeting of the Society
    for Machinery Failure Prevention Technology (MFPT 54), Virginia Beach, 2000, 623-634.
+.. [2] R. B. Randall, "Vibration-based Condition Monitoring", Wiley, 2011, sec. 2.2 and ch. 5
+   (the response as forcing through the transfer path; separating the two).
 """
 
 from __future__ import annotations
@@ -28,10 +41,13 @@ from datagen.errors import ParameterError, require_int, require_range
 from ml.model import MIN_FRAMES
 from ml.order_input import AngleGridInput
 
-__all__ = ["PARTS", "SynchronousSpectrogramTransform", "mesh_residual"]
+__all__ = ["AXES", "PARTS", "SynchronousSpectrogramTransform", "mesh_residual"]
 
 PARTS = ("tsa", "residual", "both")
 """Which signals of the revolution are transformed; ``both`` stacks TSA then residual bins."""
+AXES = ("frequency", "order", "both")
+"""The spectral axis: Hz (order bins mapped with the record's mean shaft speed), orders, or
+both stacked (per part its order bins, then its frequency bins)."""
 
 
 def mesh_residual(tsa: np.ndarray, mesh_order: int) -> np.ndarray:
@@ -59,18 +75,21 @@ class SynchronousSpectrogramTransform(AngleGridInput):
     residual, stripped of the mesh harmonics (:func:`mesh_residual`). Frames of ``frame_revs``
     of a revolution with a periodic Hann window start every ``hop_revs``, wrapping around the
     end of the revolution, so there are ``1 / hop_revs`` frames; bin ``k`` is order
-    ``k / frame_revs``, kept up to ``max_order`` as ``log(max(amplitude, floor))`` with each
-    frame scaled by ``2 / sum(window)``.
+    ``k / frame_revs``, as ``log(max(amplitude, floor))`` with each frame scaled by
+    ``2 / sum(window)``. With ``axis="order"`` the bins up to ``max_order`` are kept; with
+    ``axis="frequency"`` every frame's log amplitudes are interpolated linearly from the
+    frequencies ``k f / frame_revs`` (``f`` the record's mean shaft speed, from its angle
+    source) onto ``frequency_bins`` points from 0 to ``max_frequency_hz``, and points above
+    the grid's Nyquist order read the floor.
 
-    Defaults (chosen on benchmark v1 validation, iid split set): frames of 1/4 revolution (512
-    points, bins of 4 orders; 1/8 and 1/2 revolution read worse), orders to 400 (101 bins:
-    validation accuracy 0.785 and 0.799 at seeds 41 and 42 against 0.696 and 0.694 to order
-    200, and 0.761 to order 700, seed 41). Order 400 is 4-8 kHz at the 10-18 Hz shafts of v1's
-    slow regimes, so it holds the transfer path's 3-5 kHz resonance that the crack's impulse
-    rings; order 200 held it only at the fast shafts. At the fastest shafts (about 33 Hz)
-    orders above 0.4 fs / 33 Hz = 242 lie in the anti-aliasing filter's stopband or above the
-    record's Nyquist, and read the floor. A hop of 1/32 revolution (32 frames, 0.6 teeth of 19),
-    TSA and residual stacked (202 bins; either alone reads far worse).
+    Defaults (chosen on benchmark v1's iid validation): frames of 1/4 revolution (512 points,
+    bins of 4 orders; 1/8 and 1/2 revolution read worse), a hop of 1/32 revolution (32 frames,
+    0.6 teeth of 19), TSA and residual stacked (either alone reads far worse), the order axis
+    to order 400 (101 bins: validation accuracy 0.785 and 0.799 at seeds 41 and 42, against
+    0.70 to order 200 and 0.761 to order 700). The frequency axis (to 0.4 fs, the acquisition
+    chain's passband, in 101 bins: 80 Hz at 20 kHz) reads less in-domain (0.69 at seed 41)
+    but holds where the speed leaves the training range, where the order axis does not; the
+    README's *Benchmark releases* gives the measurements.
 
     Parameters
     ----------
@@ -83,7 +102,14 @@ class SynchronousSpectrogramTransform(AngleGridInput):
         1``; both times ``samples_per_rev`` whole numbers, ``1 / hop_revs`` a whole number of at
         least :data:`ml.model.MIN_FRAMES`.
     max_order : float
-        Highest order kept, in [1 / frame_revs, samples_per_rev / 2].
+        Highest order kept on the order axis, in [1 / frame_revs, samples_per_rev / 2].
+    axis : str
+        One of :data:`AXES`.
+    max_frequency_hz : float, optional
+        Top of the frequency axis, > 0 and at most half the records' sampling rate; default
+        0.4 of it, the acquisition chain's passband.
+    frequency_bins : int
+        Points of the frequency axis (>= 2), ``max_frequency_hz / (frequency_bins - 1)`` apart.
     mesh_order : int
         Teeth of the pinion: the residual drops orders ``0, mesh_order, 2 mesh_order, ...``.
     parts : str
@@ -113,6 +139,9 @@ class SynchronousSpectrogramTransform(AngleGridInput):
     max_order: float = 400.0
     mesh_order: int = 19
     parts: str = "both"
+    axis: str = "order"
+    max_frequency_hz: float | None = None
+    frequency_bins: int = 101
     noise_floor: bool = False
     floor: float = 1e-6
 
@@ -131,6 +160,12 @@ class SynchronousSpectrogramTransform(AngleGridInput):
             raise ParameterError("noise_floor", self.noise_floor, "True or False")
         if self.parts not in PARTS:
             raise ParameterError("parts", self.parts, f"one of {list(PARTS)}")
+        if self.axis not in AXES:
+            raise ParameterError("axis", self.axis, f"one of {list(AXES)}")
+        if self.max_frequency_hz is not None:
+            require_range("max_frequency_hz", self.max_frequency_hz, 0.0, low_open=True,
+                          unit="Hz")
+        require_int("frequency_bins", self.frequency_bins, 2)
         require_range("floor", self.floor, 0.0, low_open=True)
 
     @property
@@ -140,9 +175,20 @@ class SynchronousSpectrogramTransform(AngleGridInput):
                 round(self.hop_revs * self.samples_per_rev))
 
     @property
+    def circular(self) -> bool:
+        """The frames wrap around one revolution, so a circular shift of them is a record too
+        (training may shift them, :class:`ml.train.Hyperparameters`)."""
+        return True
+
+    @property
     def bins_per_part(self) -> int:
-        """Order bins per transformed signal: orders ``0, 1 / frame_revs, ... max_order``."""
-        return math.floor(self.max_order * self.frame_revs + 1e-9) + 1
+        """Bins per transformed signal: orders ``0, 1 / frame_revs, ... max_order``, or the
+        ``frequency_bins`` of the frequency axis."""
+        return {"frequency": self.frequency_bins, "order": self._order_bins(self.max_order),
+                "both": self._order_bins(self.max_order) + self.frequency_bins}[self.axis]
+
+    def _order_bins(self, max_order: float) -> int:
+        return math.floor(max_order * self.frame_revs + 1e-9) + 1
 
     @property
     def n_bins(self) -> int:
@@ -161,8 +207,10 @@ class SynchronousSpectrogramTransform(AngleGridInput):
 
     def revolutions(self, x: np.ndarray, speed_hz: np.ndarray, fs_hz: float) -> np.ndarray:
         """The record on the angle grid, ``(n_revs, samples_per_rev)``, whole revolutions."""
-        return angular_resample(np.asarray(x, dtype=np.float64), fs_hz,
-                                self.angle(speed_hz, fs_hz),
+        return self._on_angle_grid(x, self.angle(speed_hz, fs_hz), fs_hz)
+
+    def _on_angle_grid(self, x: np.ndarray, angle: np.ndarray, fs_hz: float) -> np.ndarray:
+        return angular_resample(np.asarray(x, dtype=np.float64), fs_hz, angle,
                                 samples_per_rev=self.samples_per_rev)[1]
 
     def signals(self, x: np.ndarray, speed_hz: np.ndarray, fs_hz: float) -> list[np.ndarray]:
@@ -175,7 +223,8 @@ class SynchronousSpectrogramTransform(AngleGridInput):
         return chosen[self.parts]
 
     def angle_spectrogram(self, revolution: np.ndarray) -> np.ndarray:
-        """Log-amplitude circular spectrogram ``(bins_per_part, n_frames)`` of one revolution.
+        """Log-amplitude circular spectrogram ``(order bins, n_frames)`` of one revolution, on
+        the order axis (on the frequency axis every order bin, which :meth:`to_frequency` maps).
 
         Frame ``j`` covers grid points ``j * hop .. j * hop + length - 1`` modulo the revolution.
         """
@@ -186,26 +235,59 @@ class SynchronousSpectrogramTransform(AngleGridInput):
         return np.log(np.maximum(self._amplitude(revolution), self.floor))
 
     def _amplitude(self, revolutions: np.ndarray) -> np.ndarray:
-        """Circular-frame amplitudes ``(..., bins_per_part, n_frames)`` of ``(..., spr)``."""
+        """Circular-frame amplitudes ``(..., order bins, n_frames)`` of ``(..., spr)``: the
+        bins to ``max_order`` on the order axis, all of them on the frequency axis."""
         length, hop = self.frame_points
         wrapped = np.concatenate([revolutions, revolutions[..., :length]], axis=-1)
         frames = np.lib.stride_tricks.sliding_window_view(wrapped, length, axis=-1)[
             ..., ::hop, :][..., :self.n_frames, :]
         window = np.hanning(length + 1)[:-1]  # periodic Hann
-        amplitude = np.abs(np.fft.rfft(frames * window, axis=-1)[..., :self.bins_per_part])
+        bins = self.bins_per_part if self.axis == "order" else length // 2 + 1
+        amplitude = np.abs(np.fft.rfft(frames * window, axis=-1)[..., :bins])
         return np.swapaxes(amplitude * (2.0 / window.sum()), -1, -2)
+
+    def frequency_grid(self, fs_hz: float) -> np.ndarray:
+        """The frequency axis in Hz for records sampled at ``fs_hz``."""
+        top = 0.4 * fs_hz if self.max_frequency_hz is None else self.max_frequency_hz
+        if top > fs_hz / 2:
+            raise ParameterError("max_frequency_hz", top,
+                                 f"at most half the sampling rate, {fs_hz / 2:g} Hz")
+        return np.linspace(0.0, top, self.frequency_bins)
+
+    def to_frequency(self, log_amplitude: np.ndarray, shaft_hz: float, fs_hz: float) -> np.ndarray:
+        """Order-bin rows ``(order bins, n_frames)`` of a record turning at ``shaft_hz`` on
+        the frequency axis ``(frequency_bins, n_frames)`` of :meth:`frequency_grid`, linear in
+        the log amplitude; points above the last order bin's frequency read ``log(floor)``."""
+        require_range("shaft_hz", shaft_hz, 0.0, low_open=True, unit="Hz")
+        source_hz = shaft_hz * np.arange(log_amplitude.shape[0]) / self.frame_revs
+        grid = self.frequency_grid(fs_hz)
+        position = np.interp(grid, source_hz, np.arange(len(source_hz)), right=np.nan)
+        inside = ~np.isnan(position)
+        low = np.minimum(np.floor(position[inside]).astype(int), len(source_hz) - 2)
+        weight = (position[inside] - low)[:, None]
+        out = np.full((self.frequency_bins, log_amplitude.shape[1]), math.log(self.floor))
+        out[inside] = (1.0 - weight) * log_amplitude[low] + weight * log_amplitude[low + 1]
+        return out
 
     def record(self, x: np.ndarray, speed_hz: np.ndarray, fs_hz: float) -> np.ndarray:
         """Spectrogram ``(n_bins, n_frames)`` of one record, float32."""
-        revolutions = self.revolutions(x, speed_hz, fs_hz)
+        if self.axis != "order":
+            self.frequency_grid(fs_hz)  # refuse a bad axis before the work
+        angle = self.angle(speed_hz, fs_hz)
+        revolutions = self._on_angle_grid(x, angle, fs_hz)
         tsa = synchronous_average(revolutions)
         parts = [np.log(np.maximum(self._amplitude(s), self.floor)) for s in self._parts(tsa)]
-        spec = np.concatenate(parts, axis=0)
         if self.noise_floor:
             noise = self._amplitude(revolutions - tsa).mean(axis=(0, 2))
-            noise /= math.sqrt(len(revolutions))
-            spec -= np.tile(np.log(np.maximum(noise, self.floor)), len(parts))[:, None]
-        return spec.astype(np.float32)
+            noise = np.log(np.maximum(noise / math.sqrt(len(revolutions)), self.floor))
+            parts = [part - noise[:, None] for part in parts]
+        if self.axis != "order":
+            shaft_hz = (angle[-1] - angle[0]) / (2 * math.pi) * fs_hz / (len(angle) - 1)
+            on_order = self._order_bins(self.max_order)
+            parts = [np.concatenate(([part[:on_order]] if self.axis == "both" else [])
+                                    + [self.to_frequency(part, shaft_hz, fs_hz)])
+                     for part in parts]
+        return np.concatenate(parts, axis=0).astype(np.float32)
 
     def compute(self, signals: dict[str, np.ndarray], fs_hz: float) -> np.ndarray:
         """Spectrograms ``(rows, n_bins, n_frames)`` of a batch of records."""

@@ -91,6 +91,11 @@ class Hyperparameters:
         Learning-rate schedule, see above.
     warmup : float
         Fraction of the one-cycle steps spent warming up, in (0, 1).
+    circular_shift : bool
+        Turn each training input of an input whose frames wrap around the revolution
+        (``transform.circular``, the synchronous input) by a random whole number of frames:
+        the cracked tooth may sit at any angle of the shaft. Other inputs take a random crop
+        instead, and evaluation reads every input unshifted.
 
     References
     ----------
@@ -107,11 +112,14 @@ class Hyperparameters:
     dropout: float = 0.2
     schedule: str = "onecycle"
     warmup: float = 0.3
+    circular_shift: bool = False
 
     def __post_init__(self) -> None:
         if self.schedule not in SCHEDULES:
             raise ParameterError("schedule", self.schedule, f"one of {list(SCHEDULES)}")
         require_range("warmup", self.warmup, 0.0, 1.0, low_open=True, high_open=True)
+        if not isinstance(self.circular_shift, bool):
+            raise ParameterError("circular_shift", self.circular_shift, "True or False")
         for name in ("epochs", "batch_size", "patience", "width"):
             require_int(name, getattr(self, name), 1)
         require_range("learning_rate", self.learning_rate, 0.0, low_open=True)
@@ -255,14 +263,21 @@ def predict_proba(
 
 
 def random_crops(dataset: SpectrogramDataset, rows: torch.Tensor,
-                 generator: torch.Generator) -> torch.Tensor:
+                 generator: torch.Generator, *, shift: bool = False) -> torch.Tensor:
     """Inputs of ``rows``: each a crop of ``input_frames`` from a random start frame.
 
-    With ``input_frames`` None the whole rows. The start is uniform over the frames where a
-    whole crop fits in the row's valid frames (a random start revolution, in steps of the hop).
+    With ``input_frames`` None the whole rows, and with ``shift`` on a dataset whose frames
+    wrap (``dataset.circular``) each turned by a uniform random whole number of frames. The
+    start is uniform over the frames where a whole crop fits in the row's valid frames (a
+    random start revolution, in steps of the hop).
     """
     if dataset.input_frames is None:
-        return dataset.inputs[rows]
+        if not (shift and dataset.circular):
+            return dataset.inputs[rows]
+        n_frames = dataset.inputs.shape[2]
+        turns = (torch.rand(len(rows), generator=generator) * n_frames).long()
+        frames = (turns[:, None] + torch.arange(n_frames)) % n_frames
+        return dataset.inputs[rows[:, None], :, frames].transpose(1, 2)
     span = dataset.n_frames[rows] - dataset.input_frames + 1
     starts = (torch.rand(len(rows), generator=generator) * span).long()
     frames = starts[:, None] + torch.arange(dataset.input_frames)
@@ -349,7 +364,7 @@ def _fit(
         permutation = torch.randperm(len(train_set), generator=order)
         for first in range(0, len(train_set), hp.batch_size):
             rows = permutation[first:first + hp.batch_size]
-            inputs = random_crops(train_set, rows, crops).to(device)
+            inputs = random_crops(train_set, rows, crops, shift=hp.circular_shift).to(device)
             labels = train_set.labels[rows].to(device)
             logits = model(inputs)
             loss = nn.functional.cross_entropy(logits, labels)

@@ -27,7 +27,8 @@ def _train(args: argparse.Namespace) -> int:
         transform = SynchronousSpectrogramTransform(
             channel=args.channel, samples_per_rev=args.samples_per_rev,
             frame_revs=args.frame_revs, hop_revs=args.angle_hop_revs, mesh_order=args.mesh_order,
-            parts=args.parts, **band)
+            parts=args.parts, axis=args.axis, max_frequency_hz=args.max_frequency_hz,
+            frequency_bins=args.frequency_bins, **band)
     else:
         transform = OrderSpectrogramTransform(
             channel=args.channel, samples_per_rev=args.samples_per_rev,
@@ -35,7 +36,7 @@ def _train(args: argparse.Namespace) -> int:
             **band)
     hyperparameters = Hyperparameters(epochs=args.epochs, batch_size=args.batch_size,
                                       learning_rate=args.lr, patience=args.patience,
-                                      schedule=args.schedule)
+                                      schedule=args.schedule, circular_shift=args.circular_shift)
     run = train(args.data, args.out, transform=transform, hyperparameters=hyperparameters,
                 seed=args.seed, split_set=args.split_set, device=args.device,
                 threads=args.threads, overwrite=args.overwrite)
@@ -135,6 +136,17 @@ def add_ml_commands(sub) -> None:
                    help="pinion teeth: orders removed from the residual")
     g.add_argument("--parts", choices=["tsa", "residual", "both"], default="both",
                    help="transform the average, its mesh residual, or both stacked")
+    g.add_argument("--axis", choices=["order", "frequency", "both"], default="order",
+                   help="spectral axis: Hz (order bins mapped with the record's mean shaft "
+                        "speed, so the structure's resonances keep their bins at every speed) "
+                        "or orders (to --max-order)")
+    g.add_argument("--max-frequency-hz", type=float, default=None,
+                   help="top of the frequency axis (at most fs / 2; default 0.4 fs, the "
+                        "acquisition chain's passband)")
+    g.add_argument("--frequency-bins", type=int, default=101, help="points of the frequency axis")
+    g.add_argument("--circular-shift", action=argparse.BooleanOptionalAction, default=False,
+                   help="turn each training input by a random number of frames around the "
+                        "revolution (the cracked tooth may sit at any angle)")
     _add_common(p)
     _add_device(p)
     p.set_defaults(func=_train)

@@ -66,6 +66,9 @@ def test_cli_defaults_match_the_library_defaults():
     sync = SynchronousSpectrogramTransform()
     assert (args.frame_revs, args.angle_hop_revs, args.mesh_order, args.parts) == (
         sync.frame_revs, sync.hop_revs, sync.mesh_order, sync.parts)
+    assert (args.axis, args.max_frequency_hz, args.frequency_bins) == (
+        sync.axis, sync.max_frequency_hz, sync.frequency_bins)
+    assert args.circular_shift is hp.circular_shift is False
     assert args.input == DEFAULT_INPUT
     assert (args.seed, args.device, args.threads, args.split_set) == (0, "cpu", 1, None)
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from datagen.errors import ParameterError
@@ -35,7 +36,7 @@ def impulse_train(angle: np.ndarray, at_rev: float, width_rev: float = 0.004) ->
 def test_an_impulse_gives_the_largest_broadband_frame_at_its_angle(at_rev):
     speed, angle = run_up()
     x = np.cos(19 * angle) + 3.0 * impulse_train(angle, at_rev)
-    t = SynchronousSpectrogramTransform(parts="residual")
+    t = SynchronousSpectrogramTransform(parts="residual", axis="order")
     spec = np.exp(t.record(x, speed, FS))
     assert spec.shape == (t.n_bins, t.n_frames)
     broadband = spec[round(40 * t.frame_revs):].sum(axis=0)  # orders 40 and above
@@ -105,7 +106,65 @@ def test_synchronous_run_trains_evaluates_and_gives_probabilities(dataset, tmp_p
             == (tmp_path / "again" / "history.json").read_bytes())
 
 
+def ringing_once_per_rev(shaft_hz: float, ring_hz: float, seconds: float = 2.0) -> tuple:
+    """At a constant ``shaft_hz``, a decaying ``ring_hz`` ringing (a resonance of the path)
+    struck at 0.3 of every revolution; returns the speed channel and the record."""
+    t = np.arange(round(FS * seconds)) / FS
+    since = (t * shaft_hz - 0.3) % 1.0 / shaft_hz  # time since the last strike
+    x = np.exp(-since / 2e-3) * np.sin(2 * np.pi * ring_hz * since)
+    return np.full(t.size, shaft_hz), x
+
+
+def test_a_resonance_keeps_its_frequency_bin_at_every_speed_and_moves_in_orders():
+    frequency = SynchronousSpectrogramTransform(parts="residual", axis="frequency")
+    order = SynchronousSpectrogramTransform(parts="residual", axis="order", max_order=500.0)
+    peaks_hz, peaks_order = [], []
+    for shaft_hz in (10.0, 15.0, 30.0):
+        speed, x = ringing_once_per_rev(shaft_hz, 4000.0)
+        grid = frequency.frequency_grid(FS)
+        peaks_hz.append(grid[frequency.record(x, speed, FS).max(axis=1).argmax()])
+        peaks_order.append(order.record(x, speed, FS).max(axis=1).argmax() / order.frame_revs)
+    spacing = 0.4 * FS / (frequency.frequency_bins - 1)
+    assert np.all(np.abs(np.array(peaks_hz) - 4000.0) <= spacing)
+    # on the order axis the same resonance sits at 4000 Hz / shaft speed: 400, 267, 133
+    np.testing.assert_allclose(peaks_order, [400.0, 266.7, 133.3], atol=4.0)
+
+
+def test_both_axes_stack_each_part_on_orders_then_on_frequency():
+    speed, x = ringing_once_per_rev(15.0, 3000.0)
+    x = x + np.cos(19 * 2 * np.pi * 15.0 * np.arange(x.size) / FS)
+    both = SynchronousSpectrogramTransform(axis="both").record(x, speed, FS)
+    order = SynchronousSpectrogramTransform(axis="order").record(x, speed, FS)
+    frequency = SynchronousSpectrogramTransform(axis="frequency").record(x, speed, FS)
+    o, f = len(order) // 2, len(frequency) // 2
+    np.testing.assert_array_equal(both, np.concatenate(
+        [order[:o], frequency[:f], order[o:], frequency[f:]]))
+
+
+def test_the_frequency_axis_interpolates_the_order_bins_and_floors_above_them():
+    t = SynchronousSpectrogramTransform(max_frequency_hz=1000.0, frequency_bins=11)
+    rows = np.arange(5, dtype=float)[:, None] * np.ones((1, t.n_frames))  # bin k reads k
+    # at 25 Hz bin k (order 4 k) is 100 k Hz: the grid's 100-Hz points 0..400 read 0..4
+    out = t.to_frequency(rows, 25.0, FS)
+    np.testing.assert_allclose(out[:5, 0], np.arange(5.0))
+    assert np.all(out[5:] == np.log(t.floor))
+    np.testing.assert_allclose(t.to_frequency(rows, 50.0, FS)[:9, 3], np.arange(9) / 2)
+    with pytest.raises(ParameterError, match="shaft_hz"):
+        t.to_frequency(rows, 0.0, FS)
+    assert SynchronousSpectrogramTransform().frequency_grid(4000.0)[-1] == 1600.0
+
+
+def test_a_frequency_axis_above_nyquist_is_refused():
+    speed, x = ringing_once_per_rev(15.0, 3000.0, seconds=0.5)
+    with pytest.raises(ParameterError, match="max_frequency_hz.*half the sampling rate"):
+        SynchronousSpectrogramTransform(axis="frequency", max_frequency_hz=12000.0).record(
+            x, speed, FS)
+
+
 @pytest.mark.parametrize("kwargs, match", [
+    ({"axis": "hz"}, "axis"),
+    ({"max_frequency_hz": 0.0}, "max_frequency_hz"),
+    ({"frequency_bins": 1}, "frequency_bins"),
     ({"samples_per_rev": 4}, "samples_per_rev"),
     ({"frame_revs": 1.5}, "frame_revs"),
     ({"hop_revs": 0.2}, "hop_revs"),  # 1 / 0.2 = 5 frames, under MIN_FRAMES
@@ -141,3 +200,33 @@ def test_noise_floor_gives_a_signal_to_noise_ratio():
     mesh_bin = round(19 * t.frame_revs)
     noisy = t.record(tone + 1.0 * rng.normal(size=angle.size), speed, FS)
     assert noisy[mesh_bin].mean() < quiet[mesh_bin].mean() - 1.5
+
+
+def test_training_turns_each_input_around_the_revolution_and_evaluation_does_not():
+    import torch
+
+    from ml.data import SpectrogramDataset
+    from ml.train import random_crops
+
+    inputs = np.random.default_rng(2).normal(size=(6, 3, 16)).astype(np.float32)
+    data = SpectrogramDataset(inputs, np.zeros(6), pd.DataFrame({"i": range(6)}), circular=True)
+    rows = torch.arange(6)
+    turned = random_crops(data, rows, torch.Generator().manual_seed(5), shift=True).numpy()
+    turns = []
+    for row, out in zip(inputs, turned):
+        matches = [k for k in range(16) if np.array_equal(np.roll(row, -k, axis=1), out)]
+        assert len(matches) == 1  # a whole-frame circular shift of the row, nothing else
+        turns += matches
+    assert len(set(turns)) > 1
+    again = random_crops(data, rows, torch.Generator().manual_seed(5), shift=True).numpy()
+    assert np.array_equal(turned, again)
+    # without the flag, or on frames that do not wrap, the rows come whole
+    assert np.array_equal(random_crops(data, rows, torch.Generator(), shift=False).numpy(), inputs)
+    flat = SpectrogramDataset(inputs, np.zeros(6), pd.DataFrame({"i": range(6)}))
+    assert np.array_equal(random_crops(flat, rows, torch.Generator(), shift=True).numpy(), inputs)
+    assert SynchronousSpectrogramTransform().circular
+
+
+def test_bad_circular_shift_flag_is_refused():
+    with pytest.raises(ParameterError, match="circular_shift"):
+        Hyperparameters(circular_shift="yes")
