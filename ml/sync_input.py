@@ -12,12 +12,11 @@ length.
 The spectral axis is orders (the default), frequency, or both stacked. The vibration a sensor
 records is the mesh excitation, fixed in orders, through the structure's transfer path, fixed
 in Hz (its resonances ring at the same frequencies whatever the speed [2]_); the crack's
-impulse is broadband,
-so what it shows is mostly the transfer path: the resonances it rings. On the order axis those
-move with the speed (a 4 kHz resonance is order 400 at 10 Hz and 133 at 30 Hz), so a model
-trained at some speeds meets the ringing in unseen bins at others. On the frequency axis,
-order bins mapped to Hz with the record's mean shaft speed, they stay in their bins while the
-frames stay locked to the angle.
+impulse is broadband, so what it shows is mostly the transfer path: the resonances it rings.
+On the order axis those move with the speed (a 4 kHz resonance is order 400 at 10 Hz and 133
+at 30 Hz), so a model trained at some speeds meets the ringing in unseen bins at others. On
+the frequency axis, order bins mapped to Hz with the record's mean shaft speed, they stay in
+their bins while the frames stay locked to the angle.
 
 References
 ----------
@@ -45,8 +44,8 @@ __all__ = ["AXES", "PARTS", "SynchronousSpectrogramTransform", "mesh_residual"]
 
 PARTS = ("tsa", "residual", "both")
 """Which signals of the revolution are transformed; ``both`` stacks TSA then residual bins."""
-AXES = ("frequency", "order", "both")
-"""The spectral axis: Hz (order bins mapped with the record's mean shaft speed), orders, or
+AXES = ("order", "frequency", "both")
+"""The spectral axis: orders, Hz (order bins mapped with the record's mean shaft speed), or
 both stacked (per part its order bins, then its frequency bins)."""
 
 
@@ -182,13 +181,15 @@ class SynchronousSpectrogramTransform(AngleGridInput):
 
     @property
     def bins_per_part(self) -> int:
-        """Bins per transformed signal: orders ``0, 1 / frame_revs, ... max_order``, or the
-        ``frequency_bins`` of the frequency axis."""
-        return {"frequency": self.frequency_bins, "order": self._order_bins(self.max_order),
-                "both": self._order_bins(self.max_order) + self.frequency_bins}[self.axis]
+        """Bins per transformed signal: the :attr:`order_bins`, the ``frequency_bins``, or
+        both, by :attr:`axis`."""
+        return {"order": self.order_bins, "frequency": self.frequency_bins,
+                "both": self.order_bins + self.frequency_bins}[self.axis]
 
-    def _order_bins(self, max_order: float) -> int:
-        return math.floor(max_order * self.frame_revs + 1e-9) + 1
+    @property
+    def order_bins(self) -> int:
+        """Bins of the order axis: orders ``0, 1 / frame_revs, ... max_order``."""
+        return math.floor(self.max_order * self.frame_revs + 1e-9) + 1
 
     @property
     def n_bins(self) -> int:
@@ -242,7 +243,7 @@ class SynchronousSpectrogramTransform(AngleGridInput):
         frames = np.lib.stride_tricks.sliding_window_view(wrapped, length, axis=-1)[
             ..., ::hop, :][..., :self.n_frames, :]
         window = np.hanning(length + 1)[:-1]  # periodic Hann
-        bins = self.bins_per_part if self.axis == "order" else length // 2 + 1
+        bins = self.order_bins if self.axis == "order" else length // 2 + 1
         amplitude = np.abs(np.fft.rfft(frames * window, axis=-1)[..., :bins])
         return np.swapaxes(amplitude * (2.0 / window.sum()), -1, -2)
 
@@ -283,10 +284,9 @@ class SynchronousSpectrogramTransform(AngleGridInput):
             parts = [part - noise[:, None] for part in parts]
         if self.axis != "order":
             shaft_hz = (angle[-1] - angle[0]) / (2 * math.pi) * fs_hz / (len(angle) - 1)
-            on_order = self._order_bins(self.max_order)
-            parts = [np.concatenate(([part[:on_order]] if self.axis == "both" else [])
-                                    + [self.to_frequency(part, shaft_hz, fs_hz)])
-                     for part in parts]
+            on_hz = [self.to_frequency(part, shaft_hz, fs_hz) for part in parts]
+            parts = on_hz if self.axis == "frequency" else [
+                np.concatenate([part[:self.order_bins], hz]) for part, hz in zip(parts, on_hz)]
         return np.concatenate(parts, axis=0).astype(np.float32)
 
     def compute(self, signals: dict[str, np.ndarray], fs_hz: float) -> np.ndarray:
