@@ -148,6 +148,11 @@ class SpectrogramTransform:
         """Frames per model input: None, the whole record."""
         return None
 
+    @property
+    def circular(self) -> bool:
+        """The frames do not wrap around a revolution: they run along the record's time."""
+        return False
+
     def compute(self, signals: dict[str, np.ndarray], fs_hz: float) -> np.ndarray:
         """Spectrograms ``(rows, n_freq_bins, n_frames)`` of a batch of records, as float32."""
         return self(_readonly_tensor(signals[self.channel]), fs_hz).numpy()
@@ -281,7 +286,7 @@ class SpectrogramSet:
         return SpectrogramDataset(normalization(self.log_spectrograms(split)),
                                   metadata["label"].to_numpy(), metadata,
                                   input_frames=self.transform.input_frames,
-                                  circular=getattr(self.transform, "circular", False))
+                                  circular=self.transform.circular)
 
     def _rows(self, split: str) -> np.ndarray:
         return split_rows(self.dataset.metadata, self.assignment, split)

@@ -193,6 +193,11 @@ class OrderSpectrogramTransform(AngleGridInput):
         """Frames in one model input of ``input_revs`` revolutions."""
         return self._frames(round(self.input_revs * self.samples_per_rev))
 
+    @property
+    def circular(self) -> bool:
+        """The frames run along the record's revolutions and do not wrap."""
+        return False
+
     def record(self, x: np.ndarray, speed_hz: np.ndarray, fs_hz: float) -> np.ndarray:
         """Log-amplitude order spectrogram ``(n_bins, n_frames)`` of one record (``speed_hz``:
         the trace of the angle source, the speed or the tacho pulses).
