@@ -4,8 +4,11 @@ from __future__ import annotations
 
 import json
 import os
+from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+import pandas as pd
 import torch
 
 from ml.data import Normalization, open_data
@@ -14,7 +17,22 @@ from ml.model import SeverityCNN
 from ml.inputs import transform_from_run
 from ml.train import check_device, predict_proba, read_run, torch_settings
 
-__all__ = ["evaluate"]
+__all__ = ["ScoredRun", "evaluate", "score_run"]
+
+
+@dataclass(frozen=True)
+class ScoredRun:
+    """The class probabilities of one run on one split, with what scoring them needs."""
+
+    info: dict  # the run's run.json
+    labels: np.ndarray  # (n,) true class of every row, in sample_id order
+    probabilities: np.ndarray  # (n, n_classes) softmax probabilities of the same rows
+    loss: float  # mean cross-entropy
+    metadata: pd.DataFrame  # the rows' metadata, same order
+
+    @property
+    def class_names(self) -> list[str]:
+        return list(self.info["class_names"])
 
 
 def evaluate(
@@ -50,6 +68,30 @@ def evaluate(
         one of its splits; nothing is written then.
     """
     run = Path(run)
+    scored = score_run(run, data, split=split, device=device, threads=threads,
+                       cache_dir=cache_dir)
+    predictions = scored.probabilities.argmax(axis=1)
+    metrics = compute_metrics(scored.labels, predictions, class_names=scored.class_names,
+                              metadata=scored.metadata, probabilities=scored.probabilities)
+    document = {"model": "cnn", "dataset_hash": scored.info["dataset_hash"],
+                "split_set": scored.info["split_set"], "loss": scored.loss, **metrics}
+    write_metrics(run, split, document)
+    return {"split": split, **document, "predictions": predictions,
+            "probabilities": scored.probabilities}
+
+
+def score_run(
+    run: str | os.PathLike,
+    data: str | os.PathLike,
+    *,
+    split: str = "test",
+    device: str = "cpu",
+    threads: int = 1,
+    cache_dir: str | os.PathLike | None = None,
+) -> ScoredRun:
+    """The class probabilities of the model of ``run`` on ``split`` of ``data``; writes nothing
+    but the spectrogram cache. Arguments and refusals as :func:`evaluate`."""
+    run = Path(run)
     info = read_run(run, kind="cnn")
     check_device(device)
     with torch_settings(threads):
@@ -65,12 +107,5 @@ def evaluate(
                             dropout=info["model"]["dropout"], seed=0)
         model.load_state_dict(torch.load(run / "model.pt", map_location="cpu", weights_only=True))
         probabilities, loss = predict_proba(model.to(device), dataset, device=device)
-    predictions = probabilities.argmax(axis=1)
-    metrics = compute_metrics(dataset.labels.numpy(), predictions,
-                              class_names=info["class_names"], metadata=dataset.metadata,
-                              probabilities=probabilities)
-    document = {"model": "cnn", "dataset_hash": info["dataset_hash"],
-                "split_set": info["split_set"], "loss": loss, **metrics}
-    write_metrics(run, split, document)
-    return {"split": split, **document, "predictions": predictions,
-            "probabilities": probabilities}
+    return ScoredRun(info=info, labels=dataset.labels.numpy(), probabilities=probabilities,
+                     loss=loss, metadata=dataset.metadata)

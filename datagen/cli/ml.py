@@ -46,13 +46,26 @@ def _train(args: argparse.Namespace) -> int:
 
 
 def _evaluate(args: argparse.Namespace) -> int:
+    from datagen.errors import ParameterError
+    from ml.ensemble import evaluate_ensemble
     from ml.evaluate import evaluate
     from ml.metrics import format_table
 
-    metrics = evaluate(args.run, args.data, split=args.split, device=args.device,
-                       threads=args.threads)
+    options = {"split": args.split, "device": args.device, "threads": args.threads}
+    if len(args.run) == 1:
+        if args.out is not None:
+            raise ParameterError("--out", str(args.out), "left out when one run is scored "
+                                 "(its metrics go into the run folder)")
+        metrics = evaluate(args.run[0], args.data, **options)
+        folder = args.run[0]
+    else:
+        if args.out is None:
+            raise ParameterError("--out", None, "a folder for the ensemble's metrics when "
+                                 f"{len(args.run)} runs are scored")
+        metrics = evaluate_ensemble(args.run, args.data, out=args.out, **options)
+        folder = args.out
     print(format_table(metrics))
-    print(f"wrote {Path(args.run) / f'metrics-{args.split}.json'}")
+    print(f"wrote {Path(folder) / f'metrics-{args.split}.json'}")
     return 0
 
 
@@ -151,10 +164,14 @@ def add_ml_commands(sub) -> None:
     _add_device(p)
     p.set_defaults(func=_train)
 
-    p = sub.add_parser("evaluate", help="score a trained run on one split of its dataset")
-    p.add_argument("run", type=Path, help="run folder written by 'datagen train'")
+    p = sub.add_parser("evaluate", help="score a trained run (or the mean of several) on one "
+                       "split of its dataset")
+    p.add_argument("run", type=Path, nargs="+", help="run folder written by 'datagen train'; "
+                   "several: their uniform ensemble (mean class probability)")
     p.add_argument("--data", type=Path, required=True, help="the dataset the run was trained on")
     p.add_argument("--split", default="test", help="split to score (default: test)")
+    p.add_argument("--out", type=Path, default=None,
+                   help="folder for the ensemble's metrics (with several runs)")
     _add_device(p)
     p.set_defaults(func=_evaluate)
 

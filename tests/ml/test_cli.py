@@ -39,6 +39,9 @@ def test_train_evaluate_baseline_end_to_end(dataset, tmp_path, capsys):
      "channel: must be one of ['accel_pinion_y', 'speed_hz'], got 'accel_gear_x'"),
     (["train", "{other}", "--out", "{run}"], "pass --overwrite to replace it"),
     (["train", "{data}", "--out", "{new}", "--split-set", "iid"], "split_set: must be one of []"),
+    (["evaluate", "{run}", "{run}", "--data", "{data}"],
+     "--out: must be a folder for the ensemble's metrics when 2 runs are scored"),
+    (["evaluate", "{run}", "--data", "{data}", "--out", "{new}"], "--out: must be left out when"),
 ])
 def test_bad_input_exits_2_with_a_message(args, message, dataset, other_dataset, trained_run,
                                           tmp_path, capsys):
