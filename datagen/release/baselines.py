@@ -1,9 +1,10 @@
 """The baselines of a release: CNN, indicators and majority class on every split set.
 
-For every split set and every seed (41, 42 and 43 by default) the release trains the CNN on
-the default input of :func:`ml.train.train` (:func:`ml.inputs.default_transform`; a fixed epoch
-budget, the epoch of lowest validation loss kept) and scores it once on ``test``
-(:func:`ml.evaluate.evaluate`), and fits the classifier of the gear indicators (gradient
+For every split set and every seed (41, 42 and 43 by default) the release trains two CNNs
+(:func:`cnn_members`: the default input of :func:`ml.train.train`, on orders, and the same
+input on the frequency axis; a fixed epoch budget, the epoch of lowest validation loss kept),
+scores each once on ``test`` (:func:`ml.evaluate.evaluate`) and their uniform ensemble
+(:func:`ml.ensemble.evaluate_ensemble`), and fits the classifier of the gear indicators (gradient
 boosting or a forest, chosen on validation) and the majority class
 (:func:`ml.baselines.run_baselines`). The seed drives the CNN's weights, data order, crops and
 dropout and the indicator classifiers' ``random_state``;
@@ -12,8 +13,9 @@ into a shared cache and the indicators once per release, not once per run.
 
 Runs are independent and each is deterministic with one torch thread, so they go to ``jobs``
 worker processes (joblib loky) without changing a number. Every run writes its folder under
-``DIR/baselines/<split set>/`` (``cnn-seed41/``: weights, history, metrics; ``forest-seed41/``:
-both baselines' metrics). :func:`results_document` collects the test scores into the
+``DIR/baselines/<split set>/`` (``cnn-seed41/`` and ``cnn_frequency-seed41/``: weights, history,
+metrics; ``cnn_ensemble-seed41/``: its metrics and members; ``forest-seed41/``: both baselines'
+metrics). :func:`results_document` collects the test scores into the
 ``results.json`` document (:data:`RESULTS_SCHEMA`):
 
 ``runs``
@@ -50,7 +52,7 @@ from datagen.dataset.reader import open_dataset
 
 SEEDS = (41, 42, 43)
 """Seeds of every model on every split set."""
-MODELS = ("cnn", "indicators", "majority", "ceiling")
+MODELS = ("cnn", "cnn_frequency", "cnn_ensemble", "indicators", "majority", "ceiling")
 """Models of the results, in table order; ``ceiling`` is :mod:`datagen.release.ceiling`."""
 METRICS = ("accuracy", "balanced_accuracy", "macro_f1", "healthy_auroc", "severity_spearman")
 """Test metrics in the results table (the last two ``None`` where undefined)."""
@@ -111,15 +113,14 @@ def run_baselines(
 
     from ml.baselines import indicator_table
     from ml.data import open_data
-    from ml.inputs import default_transform
-
     root = Path(root)
     log = log or (lambda message: None)
     start = time.perf_counter()
     features = indicator_table(open_dataset(root), channel=CHANNEL)
     indicators_s = time.perf_counter() - start
     log(f"indicators of {len(features)} records in {indicators_s:.1f} s")
-    open_data(root, transform=default_transform(CHANNEL), cache_dir=cache_dir)
+    for transform, _ in cnn_members().values():  # fill the shared cache before the workers
+        open_data(root, transform=transform, cache_dir=cache_dir)
     tasks = [(name, kind, seed) for name in split_sets for kind in ("cnn", "forest")
              for seed in budget.seeds]
     calls = (delayed(_run_one)(str(root), name, kind, seed, budget, str(cache_dir),
@@ -135,7 +136,7 @@ def run_baselines(
             entries, described, seconds = outcome
             runs += entries
             models.update(described)
-            if entries[0]["model"] == "cnn":
+            if entries[0]["model"].startswith("cnn"):
                 cnn_s += seconds
             else:
                 forest_s += seconds
@@ -153,32 +154,12 @@ def run_baselines(
 
 def _run_one(root: str, split_set: str, kind: str, seed: int, budget: BaselineBudget,
              cache_dir: str, features) -> tuple[list[dict], dict, float]:
-    """One CNN run, or one forest-and-majority run, in a worker; its test scores."""
+    """The CNN runs (both members and their ensemble), or one forest-and-majority run, in a
+    worker; their test scores."""
+    if kind == "cnn":
+        return _cnn_runs(Path(root), split_set, seed, budget, cache_dir)
     start = time.perf_counter()
     folder = Path(root) / BASELINE_DIR / split_set / f"{kind}-seed{seed}"
-    if kind == "cnn":
-        from ml.evaluate import evaluate
-        from ml.inputs import default_transform
-        from ml.train import Hyperparameters, train
-
-        hyperparameters = Hyperparameters(epochs=budget.epochs, patience=budget.patience,
-                                          batch_size=budget.batch_size)
-        run = train(root, folder, transform=default_transform(CHANNEL),
-                    hyperparameters=hyperparameters, seed=seed,
-                    split_set=split_set, threads=budget.threads, overwrite=True,
-                    progress=False, cache_dir=cache_dir)
-        metrics = evaluate(folder, root, split="test", threads=budget.threads,
-                           cache_dir=cache_dir)
-        seconds = time.perf_counter() - start
-        entry = entry_of(split_set, "cnn", seed, metrics, seconds)
-        entry.update(best_epoch=run["best_epoch"], epochs_run=run["epochs_run"])
-        described = {"cnn": {"class": run["model"]["class"],
-                             "n_parameters": run["model"]["n_parameters"],
-                             "hyperparameters": run["hyperparameters"],
-                             "input": run.get("input", "time"),
-                             "transform": run["transform"], "threads": budget.threads,
-                             "selection": "lowest validation loss"}}
-        return [entry], described, seconds
     from ml.baselines import run_baselines as fit_baselines
 
     results = fit_baselines(root, folder, channel=CHANNEL, split_set=split_set, seed=seed,
@@ -188,6 +169,61 @@ def _run_one(root: str, split_set: str, kind: str, seed: int, budget: BaselineBu
                for name in ("indicators", "majority")]
     entries[0].update(chosen_classifier(folder))
     return entries, describe_indicators(), seconds
+
+
+def cnn_members(channel: str = CHANNEL) -> dict[str, tuple[object, dict[str, object]]]:
+    """The release's two CNNs by model name: (input transform, hyperparameter overrides).
+
+    ``cnn`` reads the default input (:func:`ml.inputs.default_transform`, orders);
+    ``cnn_frequency`` the same input on the frequency axis, turned by a random whole number of
+    frames in training (``axis="frequency"``, ``circular_shift``). ``cnn_ensemble`` is the mean
+    of their class probabilities (:mod:`ml.ensemble`).
+    """
+    from dataclasses import replace
+
+    from ml.inputs import default_transform
+
+    order = default_transform(channel)
+    return {"cnn": (order, {}),
+            "cnn_frequency": (replace(order, axis="frequency"), {"circular_shift": True})}
+
+
+def _cnn_runs(root: Path, split_set: str, seed: int, budget: BaselineBudget,
+              cache_dir: str) -> tuple[list[dict], dict, float]:
+    """Both CNNs of :func:`cnn_members` and their ensemble on one split set and seed; the
+    ensemble's ``fit_s`` is the time of all three."""
+    start = time.perf_counter()
+    from ml.ensemble import evaluate_ensemble
+    from ml.evaluate import evaluate
+    from ml.train import Hyperparameters, train
+
+    entries, described, folders = [], {}, []
+    for model, (transform, overrides) in cnn_members().items():
+        began = time.perf_counter()
+        folder = root / BASELINE_DIR / split_set / f"{model}-seed{seed}"
+        hyperparameters = Hyperparameters(epochs=budget.epochs, patience=budget.patience,
+                                          batch_size=budget.batch_size, **overrides)
+        run = train(root, folder, transform=transform, hyperparameters=hyperparameters,
+                    seed=seed, split_set=split_set, threads=budget.threads, overwrite=True,
+                    progress=False, cache_dir=cache_dir)
+        metrics = evaluate(folder, root, split="test", threads=budget.threads,
+                           cache_dir=cache_dir)
+        entry = entry_of(split_set, model, seed, metrics, time.perf_counter() - began)
+        entry.update(best_epoch=run["best_epoch"], epochs_run=run["epochs_run"])
+        entries.append(entry)
+        folders.append(folder)
+        described[model] = {"class": run["model"]["class"],
+                            "n_parameters": run["model"]["n_parameters"],
+                            "hyperparameters": run["hyperparameters"],
+                            "input": run.get("input", "time"), "transform": run["transform"],
+                            "threads": budget.threads, "selection": "lowest validation loss"}
+    metrics = evaluate_ensemble(folders, root, out=root / BASELINE_DIR / split_set /
+                                f"cnn_ensemble-seed{seed}", split="test",
+                                threads=budget.threads, cache_dir=cache_dir)
+    seconds = time.perf_counter() - start
+    entries.append(entry_of(split_set, "cnn_ensemble", seed, metrics, seconds))
+    described["cnn_ensemble"] = {"members": list(cnn_members()), "rule": "mean class probability"}
+    return entries, described, seconds
 
 
 def describe_indicators() -> dict[str, dict]:

@@ -42,7 +42,8 @@ INPUT_WORDS = {
 }
 """The CNN's input, in words, by ``--input`` kind."""
 
-MODEL_NAMES = {"cnn": "CNN", "indicators": "indicators",
+MODEL_NAMES = {"cnn": "CNN", "cnn_frequency": "CNN, frequency axis",
+               "cnn_ensemble": "CNN ensemble (orders + frequency)", "indicators": "indicators",
                "majority": "majority class", "ceiling": "noise-free ceiling (indicators)"}
 
 COLUMN_DOCS = (
@@ -372,7 +373,10 @@ def _results_section(results: dict | None) -> str:
         f"(`ml.model.SeverityCNN`, {cnn['n_parameters']} parameters) on "
         f"{INPUT_WORDS.get(cnn.get('input', 'time'), cnn.get('input'))}; Adam with a "
         f"one-cycle learning rate, at most {cnn['hyperparameters']['epochs']} epochs, the "
-        "weights of the epoch with the lowest validation loss. The indicators: computed order "
+        "weights of the epoch with the lowest validation loss. The same CNN on the frequency "
+        "axis (order bins mapped to Hz with the record's mean shaft speed, each training input "
+        "turned by a random whole number of frames), and the ensemble of the two, the mean of "
+        "their class probabilities (`ml.ensemble`). The indicators: computed order "
         "tracking on `speed_hz`, the synchronous average, its residual and difference signals "
         "over every mesh harmonic in the order band, FM0, FM4, M6A, M8A, NA4, NB4, energy "
         "ratio, sideband level factor, sideband energy ratio, per-tooth residual energy peak "
@@ -397,7 +401,8 @@ def _results_section(results: dict | None) -> str:
         f"{timing['indicators']:.0f} s; summed over the runs, CNN {timing['cnn']:.0f} s and "
         f"indicators with majority {timing['forest']:.0f} s; noise-free twin and ceiling "
         f"{timing.get('ceiling', 0.0):.0f} s). Every run's folder is under "
-        "`baselines/<split set>/` (`cnn-seed41/`: weights, normalisation, history, metrics; "
+        "`baselines/<split set>/` (`cnn-seed41/` and `cnn_frequency-seed41/`: weights, "
+        "normalisation, history, metrics; `cnn_ensemble-seed41/`: its metrics and members; "
         "`forest-seed41/`: the indicator model's and the majority class's metrics).")
 
 

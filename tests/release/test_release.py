@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 import shutil
 import subprocess
 import sys
@@ -74,7 +75,8 @@ def test_the_card_says_how_the_data_is_made_and_how_to_check_it(released):
                    "| `accel_pinion_y` | m/s^2 |", "## Split sets", "## Baseline results",
                    "## Intended uses", "## Known limits", "## Licence and versions",
                    "datagen release config.toml", "datagen verify DIR --regenerate 20",
-                   "| iid | CNN |", "| iid | indicators |", "| severity_extrap | majority class |",
+                   "| iid | CNN |", "| iid | CNN, frequency axis |",
+                   "| iid | CNN ensemble (orders + frequency) |", "| iid | indicators |", "| severity_extrap | majority class |",
                    "This release has 0 such records of"):
         assert needle in body, needle
 
@@ -111,6 +113,16 @@ def test_results_json_has_every_run_and_a_summary_over_the_seeds(released):
                                         "baselines"}
     assert results["models"]["cnn"]["hyperparameters"]["epochs"] == 1
     assert (released / "baselines" / "cross_snr" / "cnn-seed42" / "model.pt").is_file()
+    frequency = results["models"]["cnn_frequency"]
+    assert frequency["transform"]["axis"] == "frequency"
+    assert frequency["hyperparameters"]["circular_shift"] is True
+    assert results["models"]["cnn_ensemble"]["members"] == ["cnn", "cnn_frequency"]
+    ensemble = json.loads((released / "baselines" / "cross_snr" / "cnn_ensemble-seed42"
+                           / "metrics-test.json").read_text())
+    assert [Path(m).name for m in ensemble["members"]] == ["cnn-seed42", "cnn_frequency-seed42"]
+    entry = next(r for r in runs if (r["split_set"], r["model"], r["seed"]) == (
+        "cross_snr", "cnn_ensemble", 42))
+    assert entry["accuracy"] == pytest.approx(ensemble["accuracy"])
 
 
 def test_verify_with_regenerate_passes_on_a_release(released, capsys):
