@@ -40,9 +40,7 @@ def evaluate_ensemble(
     *,
     out: str | os.PathLike,
     split: str = "test",
-    device: str = "cpu",
-    threads: int = 1,
-    cache_dir: str | os.PathLike | None = None,
+    **scoring,
 ) -> dict[str, object]:
     """Score the uniform ensemble of ``runs`` on ``split`` of ``data`` and write its metrics.
 
@@ -59,8 +57,11 @@ def evaluate_ensemble(
         The dataset the runs were trained on.
     out : path-like
         Folder for the ensemble's files (created). It must not be one of the runs.
-    split, device, threads, cache_dir
-        As :func:`ml.evaluate.evaluate`; ``cache_dir`` defaults to each run's own cache.
+    split : str
+        The split to score.
+    **scoring
+        ``device``, ``threads`` and ``cache_dir``, as :func:`ml.evaluate.score_run`;
+        ``cache_dir`` defaults to each run's own cache.
 
     Returns
     -------
@@ -80,8 +81,7 @@ def evaluate_ensemble(
         raise ParameterError("runs", len(runs), "at least 2 run folders for an ensemble")
     if out.resolve() in {run.resolve() for run in runs}:
         raise ParameterError("out", str(out), "a folder that is not one of the members' runs")
-    members = [score_run(run, data, split=split, device=device, threads=threads,
-                         cache_dir=cache_dir) for run in runs]
+    members = [score_run(run, data, split=split, **scoring) for run in runs]
     probabilities = mean_probabilities(members, [str(run) for run in runs])
     first = members[0]
     predictions = probabilities.argmax(axis=1)

@@ -35,23 +35,15 @@ class ScoredRun:
         return list(self.info["class_names"])
 
 
-def evaluate(
-    run: str | os.PathLike,
-    data: str | os.PathLike,
-    *,
-    split: str = "test",
-    device: str = "cpu",
-    threads: int = 1,
-    cache_dir: str | os.PathLike | None = None,
-) -> dict[str, object]:
+def evaluate(run: str | os.PathLike, data: str | os.PathLike, *, split: str = "test",
+             **scoring) -> dict[str, object]:
     """Score the model of ``run`` on ``split`` of ``data``; write and return the metrics.
 
     The dataset must be the one the run was trained on (same dataset hash), and the split
     comes from the run's split set. Writes ``run/metrics-<split>.json`` (the keys of
     :func:`ml.metrics.compute_metrics`, plus ``model``, ``split``, ``split_set``,
     ``dataset_hash`` and the mean cross-entropy ``loss``) and ``run/confusion-<split>.png``.
-    The spectrograms come from ``cache_dir`` (default ``run/cache``), with the transform
-    ``run.json`` records (its ``input``, time or order, and fields).
+    ``scoring`` takes ``device``, ``threads`` and ``cache_dir``, as :func:`score_run`.
 
     Returns
     -------
@@ -68,8 +60,7 @@ def evaluate(
         one of its splits; nothing is written then.
     """
     run = Path(run)
-    scored = score_run(run, data, split=split, device=device, threads=threads,
-                       cache_dir=cache_dir)
+    scored = score_run(run, data, split=split, **scoring)
     predictions = scored.probabilities.argmax(axis=1)
     metrics = compute_metrics(scored.labels, predictions, class_names=scored.class_names,
                               metadata=scored.metadata, probabilities=scored.probabilities)
@@ -90,7 +81,12 @@ def score_run(
     cache_dir: str | os.PathLike | None = None,
 ) -> ScoredRun:
     """The class probabilities of the model of ``run`` on ``split`` of ``data``; writes nothing
-    but the spectrogram cache. Arguments and refusals as :func:`evaluate`."""
+    but the spectrogram cache.
+
+    The spectrograms come from ``cache_dir`` (default ``run/cache``), with the transform
+    ``run.json`` records (its ``input`` and fields); the model runs on ``device`` with
+    ``threads`` torch CPU threads. Refusals as :func:`evaluate`.
+    """
     run = Path(run)
     info = read_run(run, kind="cnn")
     check_device(device)
