@@ -113,6 +113,7 @@ def run_baselines(
 
     from ml.baselines import indicator_table
     from ml.data import open_data
+
     root = Path(root)
     log = log or (lambda message: None)
     start = time.perf_counter()
@@ -198,7 +199,8 @@ def _cnn_runs(root: Path, split_set: str, seed: int, budget: BaselineBudget,
     from ml.train import Hyperparameters, train
 
     entries, described, folders = [], {}, []
-    for model, (transform, overrides) in cnn_members().items():
+    members = cnn_members()
+    for model, (transform, overrides) in members.items():
         began = time.perf_counter()
         folder = root / BASELINE_DIR / split_set / f"{model}-seed{seed}"
         hyperparameters = Hyperparameters(epochs=budget.epochs, patience=budget.patience,
@@ -222,7 +224,7 @@ def _cnn_runs(root: Path, split_set: str, seed: int, budget: BaselineBudget,
                                 threads=budget.threads, cache_dir=cache_dir)
     seconds = time.perf_counter() - start
     entries.append(entry_of(split_set, "cnn_ensemble", seed, metrics, seconds))
-    described["cnn_ensemble"] = {"members": list(cnn_members()), "rule": "mean class probability"}
+    described["cnn_ensemble"] = {"members": list(members), "rule": "mean class probability"}
     return entries, described, seconds
 
 
