@@ -91,8 +91,10 @@ class SignalConfig(Table):
                         "exactly, flat to 0.4 fs, aliases >= 100 dB down from 0.6 fs) or "
                         "box_average (interval means, generator 0.2.0: folds mesh harmonics)")
     max_step_s: Annotated[float, Real(1e-6, 5e-5, unit="s")] = key(
-        5e-5, "longest solver step (error ~ step^4: 5e-5 leaves lines ~1e-4 of the strongest, "
-              "1.25e-5 ~2e-6, at 4x the cost)")
+        2.5e-5, "longest solver step; its error leaves lines off the shaft orders (healthy "
+                "pair, 15 Hz, 20 kHz): 5e-5 (generator 0.3.0's default) ~1.7e-4 of the "
+                "strongest line, 2.5e-5 ~6e-6, 1.25e-5 ~2e-6; 2.5e-5 takes ~1.4x the time "
+                "of 5e-5")
 
 
 class TachoConfig(Table):

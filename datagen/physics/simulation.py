@@ -22,7 +22,7 @@ from datagen.physics.acquisition import ANTI_ALIAS, BOX_AVERAGE, AntiAliasFilter
 from datagen.physics.dynamics import OUTPUT_NAMES, Response, SampleGrid, Scenario, check_scenario
 from datagen.physics.filter_states import CHANNELS, FilterTables, filter_pass, filter_tables
 from datagen.physics.solver import solve_fast, solve_traced
-from datagen.physics.step_plan import MAX_STEP_S
+from datagen.physics.step_plan import DEFAULT_STEP_S
 
 __all__ = ["ANTI_ALIAS", "BOX_AVERAGE", "assemble_response", "simulate"]
 
@@ -65,16 +65,17 @@ def _interval_mean(velocity: np.ndarray, record: slice, dt: float) -> np.ndarray
 
 def simulate(
     scenario: Scenario, grid: SampleGrid = SampleGrid(), *, outputs: tuple[str, ...] = OUTPUT_NAMES,
-    acquisition: AntiAliasFilter | BoxAverage = ANTI_ALIAS, max_step_s: float = MAX_STEP_S,
+    acquisition: AntiAliasFilter | BoxAverage = ANTI_ALIAS, max_step_s: float = DEFAULT_STEP_S,
 ) -> Response:
     """Simulate ``scenario`` with the fast solver and return the sampled :class:`Response`.
 
     ``outputs`` names the arrays wanted (default: all of :data:`OUTPUT_NAMES`); without the x
     (normal to the line of action) accelerations the solver skips the friction-driven bearing
     modes, which do not feed back on the rest. ``acquisition`` is the chain that records the
-    accelerations (module notes). ``max_step_s`` bounds the solver's internal step: at the
-    default 50 us its error puts spurious lines about 1e-4 below the strongest line (healthy
-    pair, 15 Hz, 20 kHz); 12.5 us brings them near 2e-6 at four times the cost. The response
+    accelerations (module notes). ``max_step_s`` bounds the solver's internal step; its error
+    puts spurious lines off the shaft orders into the record (healthy pair, 15 Hz, 20 kHz, 2 s,
+    relative to the strongest line): 1.7e-4 at 50 us, 6.4e-6 at the default 25 us, about 2e-6 at
+    12.5 us; the cost grows as the number of steps. The response
     carries the smallest mesh and pair force over the record (contact loss where negative, see
     :func:`datagen.physics.mesh_errors.require_contact`).
 

@@ -52,7 +52,7 @@ from datagen.physics.etd_weights import (
 )
 from datagen.physics.mesh_table import TWO_PI
 from datagen.physics.step_plan import (
-    MAX_STEP_S, StepPlan, first_stage, inverse_widths, plan_steps, step_stages,
+    DEFAULT_STEP_S, StepPlan, first_stage, inverse_widths, plan_steps, step_stages,
 )
 
 N_STATES = 10
@@ -393,7 +393,7 @@ def _record(wr, wi, n, nc, rows, ty, with_x, out, k, stiffness, angle, speed):
 
 
 def solve_fast(scenario: Scenario, grid: SampleGrid, z0: np.ndarray | None = None, *,
-               normal_to_line_of_action: bool = True, max_step_s: float = MAX_STEP_S,
+               normal_to_line_of_action: bool = True, max_step_s: float = DEFAULT_STEP_S,
                lowest_force: np.ndarray | None = None):
     """Velocities (4, n_grid) of y1, y2, x1, x2, dte (n_grid) and the traces on the full grid.
 
@@ -424,7 +424,7 @@ class ForcingTrace:
 
 
 def solve_traced(scenario: Scenario, grid: SampleGrid, rows_of, *,
-                 normal_to_line_of_action: bool = True, max_step_s: float = MAX_STEP_S,
+                 normal_to_line_of_action: bool = True, max_step_s: float = DEFAULT_STEP_S,
                  lowest_force: np.ndarray | None = None):
     """As :func:`solve_fast`, with the velocity rows of each type replaced by ``rows_of(modal)``
     (an array shaped like ``ModalData.rows`` whose rows 2-5 are recorded instead), and the

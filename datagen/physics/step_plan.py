@@ -1,9 +1,9 @@
 """The step plan of the fast solver (:mod:`datagen.physics.solver`): where its steps fall and
 the motion there.
 
-The internal step is the sampling interval cut into equal parts of at most :data:`MAX_STEP_S`
-(:func:`nominal_step`). The times at which the nominal pinion angle crosses a mesh-table
-breakpoint (:func:`breakpoint_times`) and the speed profile's kinks are inserted among the
+The internal step is the sampling interval cut into equal parts of at most ``max_step_s``
+(:data:`DEFAULT_STEP_S` unless asked, never above :data:`MAX_STEP_S`; :func:`nominal_step`).
+The times at which the nominal pinion angle crosses a mesh-table breakpoint (:func:`breakpoint_times`) and the speed profile's kinks are inserted among the
 steps, so every breakpoint is a step boundary (:func:`plan_steps`). At every boundary the plan
 holds the nominal angle, speed and drive force and, with manufacturing errors, the excitation of
 :mod:`datagen.physics.mesh_errors` at each step's three stages. :func:`step_stages`, inlined
@@ -25,7 +25,14 @@ from datagen.physics.mesh_errors import ErrorExcitation, stage_excitation
 from datagen.physics.mesh_table import TWO_PI
 
 MAX_STEP_S = 5e-5
-"""Longest internal step; the accuracy test holds at this step (one step per 20 kHz sample)."""
+"""Longest internal step allowed; the accuracy test holds at this step (one step per 20 kHz
+sample)."""
+DEFAULT_STEP_S = 2.5e-5
+"""Default longest internal step (two steps per 20 kHz sample, generator 0.4.0 on). The
+solver's error puts lines off the shaft orders into a record: healthy pair, constant 15 Hz,
+2 s at 20 kHz through the anti-aliasing chain, the strongest is 1.7e-4 of the strongest line at
+50 us (generator 0.3.0's default) and 6.4e-6 at 25 us, under the 1e-5 that the chain's own
+aliasing is held to; the price is twice the solver work."""
 
 
 @dataclass(frozen=True)
@@ -93,7 +100,7 @@ def _hermite_inverse(grid_angle, grid_speed_hz, h, angles):
     return out
 
 
-def nominal_step(grid: SampleGrid, max_step_s: float = MAX_STEP_S) -> tuple[float, int]:
+def nominal_step(grid: SampleGrid, max_step_s: float = DEFAULT_STEP_S) -> tuple[float, int]:
     """The internal step (the sampling interval cut into equal parts of at most ``max_step_s``)
     and the number of parts."""
     require_range("max_step_s", max_step_s, 1e-8, MAX_STEP_S, unit="s")
@@ -199,7 +206,7 @@ def first_stage(times, angle, speed_hz, force, bounds, values):
     return st[0].copy()
 
 
-def plan_steps(scenario: Scenario, grid: SampleGrid, max_step_s: float = MAX_STEP_S) -> StepPlan:
+def plan_steps(scenario: Scenario, grid: SampleGrid, max_step_s: float = DEFAULT_STEP_S) -> StepPlan:
     """Merge the internal step grid with the breakpoint crossings; the motion at every boundary."""
     h, substeps = nominal_step(grid, max_step_s)
     n_fine = (grid.points - 1) * substeps + 1

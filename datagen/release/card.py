@@ -496,9 +496,10 @@ def _uses_and_limits(config: Config, contact_losses: int, rows: int) -> str:
         sampling = ("* The box-average sampling attenuates 5 kHz by about 10 % and folds mesh "
                     "harmonics above the Nyquist frequency into the record.\n")
     else:
-        sampling = (f"* The solver's longest step ({config.signal.max_step_s:g} s) leaves "
-                    "lines off the shaft orders near 1e-4 of the strongest line (1.25e-5 s: "
-                    "2e-6); the band above 0.4 fs is the filter's transition band.\n")
+        sampling = (f"* The solver's longest step here is {config.signal.max_step_s:g} s. Its "
+                    "error leaves lines off the shaft orders (healthy pair, 15 Hz, 20 kHz, "
+                    "relative to the strongest line): 1.7e-4 at 5e-5 s, 6e-6 at 2.5e-5 s, 2e-6 "
+                    "at 1.25e-5 s. The band above 0.4 fs is the filter's transition band.\n")
     return (
         "## Intended uses\n\n"
         "Developing and comparing diagnosis methods under controlled, labelled conditions: "

@@ -29,7 +29,7 @@ from datagen.dataset.reader import SHARD_COLUMN, open_dataset
 SIMULATED = ("min_mesh_force_n", "contact_loss")
 CONFIG = Path(__file__).resolve().parents[2] / "configs" / "tiny-golden.toml"
 SCALARS = "577ede0629ff0a1b2acfb174b5cc8543ca837f2dacd8cdd14988522d405785db"
-CONTENT = "3944076debd0ba4dd7ddc0cb260edcd35318fefbeaf82eb945b155267408e03f"
+CONTENT = "7fecf551bff94fa618702073a5d10e9fecacd147a233d021f29d3f186dbfea35"
 
 
 @pytest.fixture(scope="module")

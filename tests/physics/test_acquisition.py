@@ -3,8 +3,10 @@
 The line bar is measured on 2-s records of the healthy pair at a constant 15 Hz (30 pinion
 revolutions, so every shaft-order line and every folded mesh harmonic sits on a bin of the
 rectangular-window DFT, and the measurement's own dynamic range is rounding). The solver's
-step is refined to 12.5 us there: at its default 50 us the solver's own error puts off-order
-lines about 1.6e-4 below the strongest one, above the bar whatever the acquisition does.
+own error puts off-order lines into the record too, near images of mesh harmonics about the
+step rate: at 20 kHz the default step (25 us, two per sample) leaves them at 6.4e-6 of the
+strongest line (50 us, one per sample: 1.7e-4, above the bar whatever the acquisition does);
+at 50 kHz one step per sample leaves 1.6e-5, so that rate takes two, 10 us.
 """
 
 import math
@@ -23,6 +25,8 @@ PAIR = GearPair.default()
 SHAFT_HZ = 15.0
 ACCELERATIONS = ("accel_pinion_y", "accel_gear_y", "accel_pinion_x", "accel_gear_x")
 FINE_STEP_S = 1.25e-5
+TWO_STEPS_PER_SAMPLE_S = {20000.0: None, 50000.0: 1e-5}
+"""The line test's solver step per rate: the default at 20 kHz, two steps per sample at 50."""
 
 
 @pytest.fixture(scope="module")
@@ -48,12 +52,21 @@ def worst_off_order_line(x, fs_hz):
 @pytest.mark.parametrize("fs_hz", [20000.0, 50000.0])
 def test_no_folded_line_reaches_the_record(healthy, fs_hz):
     grid = SampleGrid(fs_hz=fs_hz, duration_s=2.0)
-    chain = simulate(healthy, grid, max_step_s=FINE_STEP_S)
+    step = TWO_STEPS_PER_SAMPLE_S[fs_hz]
+    chain = simulate(healthy, grid, **({} if step is None else {"max_step_s": step}))
     box = simulate(healthy, grid, acquisition=BOX_AVERAGE, max_step_s=FINE_STEP_S)
     worst = {name: worst_off_order_line(chain[name], fs_hz) for name in ACCELERATIONS}
     print({name: f"{value:.1e}" for name, value in worst.items()})
     assert max(worst.values()) <= 1e-5
     assert worst_off_order_line(box["accel_pinion_y"], fs_hz) > 1e-3  # what the box folds
+
+
+def test_one_step_per_sample_leaves_solver_lines_above_the_bar(healthy):
+    """The default step is the reason the record meets the bar at 20 kHz: generator 0.3.0's
+    50 us (one step per sample) leaves the solver's own off-order lines above it."""
+    grid = SampleGrid(fs_hz=20000.0, duration_s=2.0)
+    coarse = simulate(healthy, grid, outputs=("accel_pinion_y",), max_step_s=5e-5)
+    assert worst_off_order_line(coarse["accel_pinion_y"], 20000.0) > 1e-4
 
 
 def test_designed_passband_is_flat_and_of_linear_phase():

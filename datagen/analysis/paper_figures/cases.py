@@ -41,9 +41,10 @@ SETTLE_S = 0.05
 CHAIN: AntiAliasFilter = ANTI_ALIAS
 """The acquisition chain of every record: simulate()'s default anti-aliasing chain."""
 SOLVER_STEP_S = 12.5e-6
-"""Longest solver step of every record. At the default 50 us the solver's error leaves lines
-about 2e-4 of the strongest one at images of mesh harmonics about the 20 kHz step rate (they
-showed in Figs. 9a and 10a); at 12.5 us they fall near 2e-6 (``FIGURES.md`` gives both)."""
+"""Longest solver step of every record. At 50 us (generator 0.3.0's default) the solver's
+error leaves lines about 2e-4 of the strongest one at images of mesh harmonics about the 20 kHz
+step rate (they showed in Figs. 9a and 10a); at 12.5 us they fall near 2e-6 (``FIGURES.md``
+gives both)."""
 SIGNAL = "accel_pinion_y"
 ACCEL_UNIT = "m/s$^2$"
 ACCEL_UNIT_MD = "m/s^2"

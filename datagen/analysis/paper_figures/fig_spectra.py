@@ -39,8 +39,8 @@ from datagen.analysis.paper_figures.measures import (
 )
 from datagen.analysis.paper_figures.report import FigureNote, markdown_table, plain, trend
 from datagen.physics import GearPair
-from datagen.physics.solver import MAX_STEP_S
 from datagen.physics.speed import ConstantSpeed
+from datagen.physics.step_plan import DEFAULT_STEP_S, MAX_STEP_S
 
 __all__ = ["fig9a_spectrum_crack", "fig9b_spectrum_fluctuation"]
 
@@ -102,7 +102,7 @@ def fig9a_spectrum_crack(cases: list[Case], pair: GearPair, harmonic: int, out_d
 def off_order_text(cases: list[Case], pair: GearPair) -> str:
     """FIGURES.md sentences on what remains off the shaft harmonics in the healthy case (the
     first): its strongest line in the chain's passband, against the sidebands of the shallowest
-    crack (the second), and the same line at the solver's default step."""
+    crack (the second), and the same line at the solver's longest step."""
     amp, freq, ratio = strongest_off_order(cases[0])
     sideband = sideband_peak(cases[1], pair, 2 * gmf_hz(pair), ZOOM_ORDERS * MEAN_HZ)
     duration_s = cases[0].t.size / FS_HZ
@@ -124,7 +124,8 @@ def off_order_text(cases: list[Case], pair: GearPair) -> str:
         f"{freq:g} Hz, {ratio:.1e} of the strongest line and {sideband / amp:.1f} times below the "
         f"largest sideband of the shallowest crack in the 2 x GMF zoom ({sideband:.3g} "
         f"{ACCEL_UNIT_MD}). That is at the figures' solver step of {1e6 * SOLVER_STEP_S:g} us; at "
-        f"the default {1e6 * MAX_STEP_S:g} us (the dataset's) the strongest such line is "
+        f"{1e6 * MAX_STEP_S:g} us (generator 0.3.0's default; 0.4.0's is "
+        f"{1e6 * DEFAULT_STEP_S:g} us) the strongest such line is "
         f"{c_amp:.2g} {ACCEL_UNIT_MD} at {c_freq:g} Hz ({c_ratio:.1e} of the strongest line)"
         f"{origin}; it vanishes at the finer step, so it is the solver's error, not the chain's."
     )
