@@ -4,9 +4,10 @@ The case: default 19/48 pair, pinion tooth crack of half its validity limit at 4
 5 % sinusoidal fluctuation at 1 Hz, 20 kHz output, 1-s records, all eight outputs. Each of two
 loky workers simulates records that differ in the phase of the fluctuation (one specimen, many
 samples, as ``datagen build`` does); the table and the modal data are built once per worker.
-The product is timed twice in every round, in alternating order: with the default anti-aliasing
-acquisition chain and with the box average of generator 0.2.0 (the comparison row: the machine
-is shared, so only figures of the same round compare). The baseline is scipy ``solve_ivp``
+The product is timed three times in every round, in rotating order: with the default
+anti-aliasing acquisition chain at the default solver step (25 us, two steps per sample), the
+same chain at generator 0.3.0's 50 us, and the box average at 50 us, generator 0.2.0's output
+(the comparison rows: the machine is shared, so only figures of the same round compare). The baseline is scipy ``solve_ivp``
 LSODA at rtol 1e-6 on the same model and table, integrating straight across the stiffness
 jumps, also two in parallel. The product figures are medians of five rounds; the one-off numba
 compilation is timed apart, in a fresh interpreter with an empty cache.
@@ -27,6 +28,7 @@ from joblib import Parallel, delayed
 from datagen.physics import GearPair, MeshTable, RootCrack, SampleGrid, Scenario, simulate
 from datagen.physics.simulation import ANTI_ALIAS, BOX_AVERAGE
 from datagen.physics.speed import SinusoidalSpeed
+from datagen.physics.step_plan import DEFAULT_STEP_S, MAX_STEP_S
 
 WORKERS = 2
 ROUNDS = 5
@@ -34,6 +36,9 @@ CHUNK = 20
 """Records per task."""
 CHUNKS = 8
 """Tasks per round: 160 one-second records."""
+PRODUCTS = {"chain": (ANTI_ALIAS, DEFAULT_STEP_S), "chain_50us": (ANTI_ALIAS, MAX_STEP_S),
+            "box": (BOX_AVERAGE, MAX_STEP_S)}
+"""What each product row times: acquisition and longest solver step."""
 
 
 def _scenario(phase_rad: float = 0.0) -> Scenario:
@@ -69,17 +74,21 @@ def _warm_worker(duration_s: float) -> dict:
     start = time.perf_counter()
     simulate(_scenario(0.0), SampleGrid(duration_s=duration_s))
     first_call_s = time.perf_counter() - start
-    simulate(_scenario(0.0), SampleGrid(duration_s=duration_s), acquisition=BOX_AVERAGE)
+    for acquisition, step in PRODUCTS.values():
+        simulate(_scenario(0.0), SampleGrid(duration_s=duration_s), acquisition=acquisition,
+                 max_step_s=step)
     return {"first_call_s": first_call_s, "pid": os.getpid()}
 
 
 def _product_chunk(first: int, signals: int, total: int, duration_s: float,
-                   acquisition=ANTI_ALIAS) -> None:
+                   product: str = "chain") -> None:
     """Simulate records ``first`` .. ``first + signals - 1`` of ``total`` (fluctuation phases
-    spread over the circle) through ``acquisition``."""
+    spread over the circle) as ``product`` of :data:`PRODUCTS` does."""
+    acquisition, step = PRODUCTS[product]
     grid = SampleGrid(duration_s=duration_s)
     for k in range(first, first + signals):
-        simulate(_scenario(2 * math.pi * (k + 1) / (total + 1)), grid, acquisition=acquisition)
+        simulate(_scenario(2 * math.pi * (k + 1) / (total + 1)), grid, acquisition=acquisition,
+                 max_step_s=step)
 
 
 def _baseline_worker(duration_s: float) -> float:
@@ -117,23 +126,22 @@ def run(quick: bool = False) -> dict:
     """Measure both solvers; returns the figures as a dict (see :func:`report`).
 
     The product runs ``ROUNDS`` rounds; in each, the two workers take chunks of ``CHUNK``
-    records as they come free (as ``datagen build`` does), once with the anti-aliasing chain and
-    once with the box average (alternating which goes first), and a rate is records over wall
-    time in this process. The figures are median rounds, since the other tenants of a shared
-    machine slow single rounds by up to 2x; the price of the chain is the median over rounds of
-    the ratio chain / box.
+    records as they come free (as ``datagen build`` does), once per row of :data:`PRODUCTS`
+    (rotating which goes first), and a rate is records over wall time in this process. The
+    figures are median rounds, since the other tenants of a shared machine slow single rounds
+    by up to 2x; a price is the median over rounds of a ratio of two rows.
     """
     chunks, baseline_s, rounds = (2, 0.02, 1) if quick else (CHUNKS, 0.2, ROUNDS)
     total = chunks * CHUNK
     duration_s = 1.0
-    walls = {"chain": [], "box": []}
+    walls = {name: [] for name in PRODUCTS}
     with Parallel(n_jobs=WORKERS, backend="loky") as parallel:
         warm = parallel(delayed(_warm_worker)(duration_s) for _ in range(WORKERS))
         for r in range(rounds):
-            order = (("chain", ANTI_ALIAS), ("box", BOX_AVERAGE))
-            for name, acquisition in order if r % 2 == 0 else order[::-1]:
+            names = list(PRODUCTS)
+            for name in names[r % len(names):] + names[:r % len(names)]:
                 start = time.perf_counter()
-                parallel(delayed(_product_chunk)(c * CHUNK, CHUNK, total, duration_s, acquisition)
+                parallel(delayed(_product_chunk)(c * CHUNK, CHUNK, total, duration_s, name)
                          for c in range(chunks))
                 walls[name].append(time.perf_counter() - start)
         start = time.perf_counter()
@@ -142,12 +150,19 @@ def run(quick: bool = False) -> dict:
     rates = {name: [total * duration_s / wall for wall in w] for name, w in walls.items()}
     solver_rate = float(np.median(rates["chain"]))
     baseline_rate = WORKERS * baseline_s / baseline_wall
+
+    def ratio(a: str, b: str) -> float:
+        return float(np.median(np.array(rates[a]) / np.array(rates[b])))
+
     return {
         "solver_signal_s_per_s": solver_rate,
         "solver_rounds_signal_s_per_s": rates["chain"],
         "box_signal_s_per_s": float(np.median(rates["box"])),
         "box_rounds_signal_s_per_s": rates["box"],
-        "chain_over_box": float(np.median(np.array(rates["chain"]) / np.array(rates["box"]))),
+        "chain_50us_signal_s_per_s": float(np.median(rates["chain_50us"])),
+        "chain_50us_rounds_signal_s_per_s": rates["chain_50us"],
+        "chain_over_box": ratio("chain", "box"),
+        "chain_50us_over_box": ratio("chain_50us", "box"),
         "baseline_signal_s_per_s": baseline_rate,
         "speedup": solver_rate / baseline_rate,
         "first_call_s": max(w["first_call_s"] for w in warm),
@@ -164,14 +179,18 @@ def report(result: dict) -> str:
         "6-DOF solver, default pair, cracked tooth (q = 0.5 q_max), 15 Hz +/- 5 % at 1 Hz, 20 kHz, "
         f"{result['workers']} workers:",
         f"  product (ETDRK4, numba)      {result['solver_signal_s_per_s']:10.1f} signal-s per s "
-        f"(anti-aliasing chain; median of {len(result['solver_rounds_signal_s_per_s'])} rounds of "
-        f"{result['signals']} one-second records; target >= 400)",
+        f"(anti-aliasing chain, 25-us steps; median of "
+        f"{len(result['solver_rounds_signal_s_per_s'])} rounds of {result['signals']} one-second "
+        "records; target >= 400)",
         "  rounds                       "
         + " ".join(f"{rate:.0f}" for rate in result["solver_rounds_signal_s_per_s"]),
-        f"  same, box average (0.2.0)    {result['box_signal_s_per_s']:10.1f} signal-s per s "
+        f"  chain, 50-us steps (0.3.0)   {result['chain_50us_signal_s_per_s']:10.1f} signal-s per s "
+        "(rounds " + " ".join(f"{rate:.0f}" for rate in result["chain_50us_rounds_signal_s_per_s"])
+        + ")",
+        f"  box average, 50 us (0.2.0)   {result['box_signal_s_per_s']:10.1f} signal-s per s "
         "(rounds " + " ".join(f"{rate:.0f}" for rate in result["box_rounds_signal_s_per_s"]) + ")",
-        f"  chain / box                  {result['chain_over_box']:10.2f} (median of the "
-        "rounds' ratios)",
+        f"  chain / box                  {result['chain_over_box']:10.2f} at 25 us, "
+        f"{result['chain_50us_over_box']:.2f} at 50 us (medians of the rounds' ratios)",
         f"  baseline (LSODA rtol 1e-6)   {result['baseline_signal_s_per_s']:10.3f} signal-s per s",
         f"  speedup                      {result['speedup']:10.0f} x (target >= 300)",
         f"  first call in a fresh worker {result['first_call_s']:10.2f} s (numba cache load or "
