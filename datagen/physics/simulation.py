@@ -75,8 +75,8 @@ def simulate(
     accelerations (module notes). ``max_step_s`` bounds the solver's internal step; its error
     puts spurious lines off the shaft orders into the record (healthy pair, 15 Hz, 20 kHz, 2 s,
     relative to the strongest line): 1.7e-4 at 50 us, 6.4e-6 at the default 25 us, about 2e-6 at
-    12.5 us; the cost grows as the number of steps. The response
-    carries the smallest mesh and pair force over the record (contact loss where negative, see
+    12.5 us; the kernel's work grows as the number of steps. The response carries the smallest
+    mesh and pair force over the record (contact loss where negative, see
     :func:`datagen.physics.mesh_errors.require_contact`).
 
     Examples

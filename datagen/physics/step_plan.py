@@ -3,8 +3,9 @@ the motion there.
 
 The internal step is the sampling interval cut into equal parts of at most ``max_step_s``
 (:data:`DEFAULT_STEP_S` unless asked, never above :data:`MAX_STEP_S`; :func:`nominal_step`).
-The times at which the nominal pinion angle crosses a mesh-table breakpoint (:func:`breakpoint_times`) and the speed profile's kinks are inserted among the
-steps, so every breakpoint is a step boundary (:func:`plan_steps`). At every boundary the plan
+The times at which the nominal pinion angle crosses a mesh-table breakpoint
+(:func:`breakpoint_times`) and the speed profile's kinks are inserted among the steps, so every
+breakpoint is a step boundary (:func:`plan_steps`). At every boundary the plan
 holds the nominal angle, speed and drive force and, with manufacturing errors, the excitation of
 :mod:`datagen.physics.mesh_errors` at each step's three stages. :func:`step_stages`, inlined
 into the integration kernel, evaluates the mesh coefficients at a step's start, middle and end.
@@ -32,7 +33,8 @@ DEFAULT_STEP_S = 2.5e-5
 solver's error puts lines off the shaft orders into a record: healthy pair, constant 15 Hz,
 2 s at 20 kHz through the anti-aliasing chain, the strongest is 1.7e-4 of the strongest line at
 50 us (generator 0.3.0's default) and 6.4e-6 at 25 us, under the 1e-5 that the chain's own
-aliasing is held to; the price is twice the solver work."""
+aliasing is held to; the price is twice the steps (a record through the chain takes about
+1.4 times as long, ``datagen bench``)."""
 
 
 @dataclass(frozen=True)
