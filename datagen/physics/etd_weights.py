@@ -47,10 +47,14 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-KERNEL_FLAGS = {"cache": True, "fastmath": {"contract"}}
-"""numba flags of the integration kernel and its weight code: fused multiply-adds allowed (a
-shorter dependency chain per step); no other fast-math licence, so the results are
-deterministic on a given CPU."""
+KERNEL_FLAGS = {"cache": True}
+"""numba flags of the integration kernel and its weight code: no fast-math licence at all.
+Generator 0.3.0 licensed fused multiply-adds (``fastmath={"contract"}``), and LLVM then fused
+the kernel's products differently depending on which of its specialisations numba's on-disk
+cache already held, so one record's float64 results depended on the machine's compile history
+(``tests/repro/test_compile_history.py``). Without the licence every product and sum rounds as
+written: the same bits on a given CPU whatever was compiled before, for about 6 % of the chain's
+speed (``datagen bench``)."""
 SCALARS = 12
 """Stage scalars at the front of a weight set."""
 MODE_STRIDE = 20

@@ -259,9 +259,8 @@ def _kernel(times, angle, speed_hz, force, out_index, bounds, values, segment_ty
     which keeps the serial dependency chain of a step short. Only the x bearing modes (j >=
     n_coupled) see the friction forcing g3 normal to the line of action. ``excitation`` and
     ``pairs`` are None without manufacturing errors: numba then prunes the branches that use
-    them while compiling, so that path is the arithmetic of the kernel without errors, bit for
-    bit (a runtime flag would not do: the contraction of products into fused multiply-adds
-    changes across its merge points).
+    them while compiling, so that path is the arithmetic of the kernel without errors, with
+    none of the error branches' cost.
     """
     lowest_mesh = np.inf
     lowest_pair = np.inf

@@ -29,7 +29,7 @@ from datagen.dataset.reader import SHARD_COLUMN, open_dataset
 SIMULATED = ("min_mesh_force_n", "contact_loss")
 CONFIG = Path(__file__).resolve().parents[2] / "configs" / "tiny-golden.toml"
 SCALARS = "577ede0629ff0a1b2acfb174b5cc8543ca837f2dacd8cdd14988522d405785db"
-CONTENT = "7fecf551bff94fa618702073a5d10e9fecacd147a233d021f29d3f186dbfea35"
+CONTENT = "e690ea4e0a6f5a21702b06ac8afb4e3e227a71915def699282969f9407310472"
 
 
 @pytest.fixture(scope="module")
