@@ -184,10 +184,10 @@ def report(result: dict) -> str:
         "records; target >= 400)",
         "  rounds                       "
         + " ".join(f"{rate:.0f}" for rate in result["solver_rounds_signal_s_per_s"]),
-        f"  chain, 50-us steps (0.3.0)   {result['chain_50us_signal_s_per_s']:10.1f} signal-s per s "
+        f"  chain, 0.3.0's 50-us steps  {result['chain_50us_signal_s_per_s']:10.1f} signal-s per s "
         "(rounds " + " ".join(f"{rate:.0f}" for rate in result["chain_50us_rounds_signal_s_per_s"])
         + ")",
-        f"  box average, 50 us (0.2.0)   {result['box_signal_s_per_s']:10.1f} signal-s per s "
+        f"  box average (0.2.0), 50 us   {result['box_signal_s_per_s']:10.1f} signal-s per s "
         "(rounds " + " ".join(f"{rate:.0f}" for rate in result["box_rounds_signal_s_per_s"]) + ")",
         f"  chain / box                  {result['chain_over_box']:10.2f} at 25 us, "
         f"{result['chain_50us_over_box']:.2f} at 50 us (medians of the rounds' ratios)",
