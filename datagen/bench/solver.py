@@ -187,7 +187,7 @@ def report(result: dict) -> str:
         f"  chain, 0.3.0's 50-us steps  {result['chain_50us_signal_s_per_s']:10.1f} signal-s per s "
         "(rounds " + " ".join(f"{rate:.0f}" for rate in result["chain_50us_rounds_signal_s_per_s"])
         + ")",
-        f"  box average (0.2.0), 50 us   {result['box_signal_s_per_s']:10.1f} signal-s per s "
+        f"  box average (0.2.0), 50 us  {result['box_signal_s_per_s']:10.1f} signal-s per s "
         "(rounds " + " ".join(f"{rate:.0f}" for rate in result["box_rounds_signal_s_per_s"]) + ")",
         f"  chain / box                  {result['chain_over_box']:10.2f} at 25 us, "
         f"{result['chain_50us_over_box']:.2f} at 50 us (medians of the rounds' ratios)",

@@ -24,9 +24,11 @@ Nominal steps use one exact weight set per segment type; the two steps into whic
 cuts a nominal step use interpolated weights (:mod:`datagen.physics.etd_weights`). The x
 bearings do not act on the line of action, so the system is block-triangular: that structure
 is made exact (:func:`_decouple`) and the kernel skips the products it zeroes. Measured cost
-on this machine (one process, 1 s at 20 kHz, all outputs): about 2.9 ms per record, of which
-the kernel takes 2.0 ms (about 60 ns per 50-us step for the dynamics and coefficient look-ups,
-18 ns per output sample, 300 ns per breakpoint crossing) and the step plan 0.6 ms.
+on this machine (one process, 1 s at 20 kHz, all outputs, generator 0.3.0's 50-us steps and
+fused multiply-adds): about 2.9 ms per record, of which the kernel takes 2.0 ms (about 60 ns per
+step for the dynamics and coefficient look-ups, 18 ns per output sample, 300 ns per breakpoint
+crossing) and the step plan 0.6 ms. Without fused multiply-adds (0.4.0) the kernel takes 2.3 ms
+at 50 us and 4.3 ms at the default 25 us.
 
 References
 ----------
