@@ -7,9 +7,9 @@ samples, as ``datagen build`` does); the table and the modal data are built once
 The product is timed three times in every round, in rotating order: with the default
 anti-aliasing acquisition chain at the default solver step (25 us, two steps per sample), the
 same chain at generator 0.3.0's 50 us, and the box average at 50 us, generator 0.2.0's output
-(the comparison rows: the machine is shared, so only figures of the same round compare). The baseline is scipy ``solve_ivp``
-LSODA at rtol 1e-6 on the same model and table, integrating straight across the stiffness
-jumps, also two in parallel. The product figures are medians of five rounds; the one-off numba
+(the comparison rows: the machine is shared, so only figures of the same round compare). The
+baseline is scipy ``solve_ivp`` LSODA at rtol 1e-6 on the same model and table, integrating
+straight across the stiffness jumps, also two in parallel. The product figures are medians of five rounds; the one-off numba
 compilation is timed apart, in a fresh interpreter with an empty cache.
 """
 
@@ -74,7 +74,7 @@ def _warm_worker(duration_s: float) -> dict:
     start = time.perf_counter()
     simulate(_scenario(0.0), SampleGrid(duration_s=duration_s))
     first_call_s = time.perf_counter() - start
-    for acquisition, step in PRODUCTS.values():
+    for acquisition, step in list(PRODUCTS.values())[1:]:  # the first is warm now
         simulate(_scenario(0.0), SampleGrid(duration_s=duration_s), acquisition=acquisition,
                  max_step_s=step)
     return {"first_call_s": first_call_s, "pid": os.getpid()}
@@ -135,10 +135,10 @@ def run(quick: bool = False) -> dict:
     total = chunks * CHUNK
     duration_s = 1.0
     walls = {name: [] for name in PRODUCTS}
+    names = list(PRODUCTS)
     with Parallel(n_jobs=WORKERS, backend="loky") as parallel:
         warm = parallel(delayed(_warm_worker)(duration_s) for _ in range(WORKERS))
         for r in range(rounds):
-            names = list(PRODUCTS)
             for name in names[r % len(names):] + names[:r % len(names)]:
                 start = time.perf_counter()
                 parallel(delayed(_product_chunk)(c * CHUNK, CHUNK, total, duration_s, name)
@@ -179,7 +179,7 @@ def report(result: dict) -> str:
         "6-DOF solver, default pair, cracked tooth (q = 0.5 q_max), 15 Hz +/- 5 % at 1 Hz, 20 kHz, "
         f"{result['workers']} workers:",
         f"  product (ETDRK4, numba)      {result['solver_signal_s_per_s']:10.1f} signal-s per s "
-        f"(anti-aliasing chain, 25-us steps; median of "
+        f"(anti-aliasing chain, {1e6 * DEFAULT_STEP_S:g}-us steps; median of "
         f"{len(result['solver_rounds_signal_s_per_s'])} rounds of {result['signals']} one-second "
         "records; target >= 400)",
         "  rounds                       "
@@ -189,7 +189,8 @@ def report(result: dict) -> str:
         + ")",
         f"  box average (0.2.0), 50 us  {result['box_signal_s_per_s']:10.1f} signal-s per s "
         "(rounds " + " ".join(f"{rate:.0f}" for rate in result["box_rounds_signal_s_per_s"]) + ")",
-        f"  chain / box                  {result['chain_over_box']:10.2f} at 25 us, "
+        f"  chain / box                  {result['chain_over_box']:10.2f} at "
+        f"{1e6 * DEFAULT_STEP_S:g} us, "
         f"{result['chain_50us_over_box']:.2f} at 50 us (medians of the rounds' ratios)",
         f"  baseline (LSODA rtol 1e-6)   {result['baseline_signal_s_per_s']:10.3f} signal-s per s",
         f"  speedup                      {result['speedup']:10.0f} x (target >= 300)",

@@ -20,13 +20,12 @@ from datagen.physics import GearPair, MeshTable, SampleGrid, Scenario, simulate
 from datagen.physics.acquisition import ANTI_ALIAS, BOX_AVERAGE, AntiAliasFilter
 from datagen.physics.solver import solve_fast
 from datagen.physics.speed import ConstantSpeed
+from datagen.physics.step_plan import DEFAULT_STEP_S, MAX_STEP_S
 
 PAIR = GearPair.default()
 SHAFT_HZ = 15.0
 ACCELERATIONS = ("accel_pinion_y", "accel_gear_y", "accel_pinion_x", "accel_gear_x")
 FINE_STEP_S = 1.25e-5
-TWO_STEPS_PER_SAMPLE_S = {20000.0: None, 50000.0: 1e-5}
-"""The line test's solver step per rate: the default at 20 kHz, two steps per sample at 50."""
 
 
 @pytest.fixture(scope="module")
@@ -49,11 +48,11 @@ def worst_off_order_line(x, fs_hz):
     return amplitude[band & ~on_order].max() / amplitude[band].max()
 
 
-@pytest.mark.parametrize("fs_hz", [20000.0, 50000.0])
-def test_no_folded_line_reaches_the_record(healthy, fs_hz):
+@pytest.mark.parametrize(("fs_hz", "step_s"), [(20000.0, DEFAULT_STEP_S), (50000.0, 1e-5)])
+def test_no_folded_line_reaches_the_record(healthy, fs_hz, step_s):
+    """At the default step at 20 kHz, at two steps per sample (10 us) at 50 kHz."""
     grid = SampleGrid(fs_hz=fs_hz, duration_s=2.0)
-    step = TWO_STEPS_PER_SAMPLE_S[fs_hz]
-    chain = simulate(healthy, grid, **({} if step is None else {"max_step_s": step}))
+    chain = simulate(healthy, grid, max_step_s=step_s)
     box = simulate(healthy, grid, acquisition=BOX_AVERAGE, max_step_s=FINE_STEP_S)
     worst = {name: worst_off_order_line(chain[name], fs_hz) for name in ACCELERATIONS}
     print({name: f"{value:.1e}" for name, value in worst.items()})
@@ -65,7 +64,7 @@ def test_one_step_per_sample_leaves_solver_lines_above_the_bar(healthy):
     """The default step is the reason the record meets the bar at 20 kHz: generator 0.3.0's
     50 us (one step per sample) leaves the solver's own off-order lines above it."""
     grid = SampleGrid(fs_hz=20000.0, duration_s=2.0)
-    coarse = simulate(healthy, grid, outputs=("accel_pinion_y",), max_step_s=5e-5)
+    coarse = simulate(healthy, grid, outputs=("accel_pinion_y",), max_step_s=MAX_STEP_S)
     assert worst_off_order_line(coarse["accel_pinion_y"], 20000.0) > 1e-4
 
 
