@@ -181,7 +181,7 @@ _FIR_BLOCK = 256
 stays in the first-level cache)."""
 
 
-@numba.njit(cache=True, fastmath={"contract"})
+@numba.njit(cache=True)
 def _fir(x, taps, first, count, out):
     """out[r, j] = sum_m taps[m] x[r, first + j - m] for every row r."""
     for r in range(x.shape[0]):
