@@ -62,6 +62,8 @@ __all__ = [
 DEVICES = ("cpu", "cuda")
 SCHEDULES = ("constant", "onecycle")
 """Learning-rate schedules: a constant ``learning_rate``, or one cycle peaking at it."""
+SELECTIONS = ("accuracy", "loss")
+"""What picks the kept epoch: the highest validation accuracy, or the lowest validation loss."""
 _STALE = ("run.json", "metrics-*.json", "confusion-*.png", "*/metrics-*.json", "*/confusion-*.png")
 
 
@@ -84,13 +86,21 @@ class Hyperparameters:
         Adam step size (> 0; the peak of the one-cycle schedule, chosen on the validation split
         of benchmark v1 over 1e-3) and L2 weight decay (>= 0).
     patience : int
-        Stop after this many epochs without a lower validation loss (>= 1).
+        Stop after this many epochs without a better validation figure (``select_on``; >= 1).
     width, dropout : int, float
         Passed to :class:`ml.model.SeverityCNN`.
     schedule : {"constant", "onecycle"}
         Learning-rate schedule, see above.
     warmup : float
         Fraction of the one-cycle steps spent warming up, in (0, 1).
+    select_on : {"accuracy", "loss"}
+        Which validation figure picks the weights kept and drives early stopping: the highest
+        validation accuracy (ties to the lower loss), the figure the benchmark reports and the
+        rule the indicator baseline selects by; or the lowest validation loss. The loss can be
+        lowest at a barely trained epoch while the accuracy still rises: on benchmark v2 the
+        frequency-axis CNN's loss is lowest at epoch 1, near ln 6 (uniform outputs), and
+        grows as the model grows confident, so the loss rule kept near-chance weights
+        (release 2.1.0).
     circular_shift : bool
         Turn each training input of an input whose frames wrap around the revolution
         (``transform.circular``, the synchronous input) by a random whole number of frames:
@@ -113,8 +123,11 @@ class Hyperparameters:
     schedule: str = "onecycle"
     warmup: float = 0.3
     circular_shift: bool = False
+    select_on: str = "accuracy"
 
     def __post_init__(self) -> None:
+        if self.select_on not in SELECTIONS:
+            raise ParameterError("select_on", self.select_on, f"one of {list(SELECTIONS)}")
         if self.schedule not in SCHEDULES:
             raise ParameterError("schedule", self.schedule, f"one of {list(SCHEDULES)}")
         require_range("warmup", self.warmup, 0.0, 1.0, low_open=True, high_open=True)
@@ -347,7 +360,7 @@ def _fit(
     model: SeverityCNN, train_set: SpectrogramDataset, validation_set: SpectrogramDataset,
     hp: Hyperparameters, *, device: str, order_seed: int, crop_seed: int, progress: bool,
 ) -> dict[str, object]:
-    """Adam on the train set; keep the weights of the epoch with the lowest validation loss."""
+    """Adam on the train set; keep the weights of the best epoch on validation (``hp.select_on``)."""
     optimizer = torch.optim.Adam(model.parameters(), lr=hp.learning_rate,
                                  weight_decay=hp.weight_decay)
     order = torch.Generator().manual_seed(order_seed)
@@ -356,7 +369,7 @@ def _fit(
     scheduler = (torch.optim.lr_scheduler.OneCycleLR(
         optimizer, max_lr=hp.learning_rate, epochs=hp.epochs, steps_per_epoch=n_batches,
         pct_start=hp.warmup) if hp.schedule == "onecycle" else None)
-    epochs, best_loss, best_state, best_epoch = [], float("inf"), None, 0
+    epochs, best_key, best_state, best_epoch = [], (float("inf"), float("inf")), None, 0
     bar = tqdm(range(1, hp.epochs + 1), desc="train", unit="epoch", disable=not progress)
     for epoch in bar:
         model.train()
@@ -385,14 +398,16 @@ def _fit(
         epochs.append(record)
         bar.set_postfix(loss=f"{record['train_loss']:.4f}",
                         val_acc=f"{record['validation_accuracy']:.3f}")
-        if validation_loss < best_loss:
-            best_loss, best_epoch = validation_loss, epoch
+        key = ((validation_loss, 0.0) if hp.select_on == "loss"
+               else (-record["validation_accuracy"], validation_loss))
+        if key < best_key:
+            best_key, best_epoch = key, epoch
             best_state = copy.deepcopy(model.state_dict())
         elif epoch - best_epoch >= hp.patience:
             break
     bar.close()
     model.load_state_dict(best_state)
-    return {"epochs": epochs, "best_epoch": best_epoch, "selected_on": "validation_loss",
+    return {"epochs": epochs, "best_epoch": best_epoch, "selected_on": f"validation_{hp.select_on}",
             "stopped_early": len(epochs) < hp.epochs}
 
 

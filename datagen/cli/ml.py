@@ -36,7 +36,8 @@ def _train(args: argparse.Namespace) -> int:
             **band)
     hyperparameters = Hyperparameters(epochs=args.epochs, batch_size=args.batch_size,
                                       learning_rate=args.lr, patience=args.patience,
-                                      schedule=args.schedule, circular_shift=args.circular_shift)
+                                      schedule=args.schedule, circular_shift=args.circular_shift,
+                                      select_on=args.select_on)
     run = train(args.data, args.out, transform=transform, hyperparameters=hyperparameters,
                 seed=args.seed, split_set=args.split_set, device=args.device,
                 threads=args.threads, overwrite=args.overwrite)
@@ -120,7 +121,11 @@ def add_ml_commands(sub) -> None:
     p.add_argument("--seed", type=int, default=0, help="root seed of weights, data order, dropout")
     p.add_argument("--batch-size", type=int, default=32)
     p.add_argument("--lr", type=float, default=3e-3, help="Adam (peak) learning rate")
-    p.add_argument("--patience", type=int, default=8, help="epochs without a lower validation loss")
+    p.add_argument("--patience", type=int, default=8,
+                   help="epochs without a better validation figure (--select-on)")
+    p.add_argument("--select-on", choices=["accuracy", "loss"], default="accuracy",
+                   help="keep the epoch of highest validation accuracy (ties to the lower "
+                        "loss) or of lowest validation loss")
     p.add_argument("--schedule", choices=["constant", "onecycle"], default="onecycle",
                    help="learning-rate schedule (one cycle peaks at --lr)")
     p.add_argument("--input", choices=["time", "order", "synchronous"], default="synchronous",

@@ -66,9 +66,9 @@ def add_release_command(sub) -> None:
     p.add_argument("--seeds", type=_seeds, default=(41, 42, 43),
                    help="comma-separated seeds of every model (default: 41,42,43)")
     p.add_argument("--epochs", type=positive_int, default=40,
-                   help="most CNN epochs per run (the lowest validation loss is kept)")
+                   help="most CNN epochs per run (the epoch of highest validation accuracy is kept)")
     p.add_argument("--patience", type=positive_int, default=40,
-                   help="CNN epochs without a lower validation loss before stopping")
+                   help="CNN epochs without a higher validation accuracy before stopping")
     p.add_argument("--threads", type=positive_int, default=1, help="torch threads per CNN run")
     p.add_argument("--cache-dir", type=Path,
                    help="spectrogram cache (default: a temporary folder, removed afterwards)")

@@ -2,7 +2,8 @@
 
 For every split set and every seed (41, 42 and 43 by default) the release trains two CNNs
 (:func:`cnn_members`: the default input of :func:`ml.train.train`, on orders, and the same
-input on the frequency axis; a fixed epoch budget, the epoch of lowest validation loss kept),
+input on the frequency axis; a fixed epoch budget, the epoch of highest validation accuracy
+kept),
 scores each once on ``test`` (:func:`ml.evaluate.evaluate`) and their uniform ensemble
 (:func:`ml.ensemble.evaluate_ensemble`), and fits the classifier of the gear indicators (gradient
 boosting or a forest, chosen on validation) and the majority class
@@ -59,6 +60,9 @@ METRICS = ("accuracy", "balanced_accuracy", "macro_f1", "healthy_auroc", "severi
 BASELINE_DIR = "baselines"
 CHANNEL = "accel_pinion_y"
 RESULTS_SCHEMA = "gearbox-datagen/release-results/2"
+SELECTION_WORDS = {"accuracy": "highest validation accuracy (ties to the lower loss)",
+                   "loss": "lowest validation loss"}
+"""How a run's ``select_on`` reads in the model descriptions."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -70,9 +74,10 @@ class BaselineBudget:
     seeds : tuple of int
         Seeds of every model on every split set (>= 0, distinct, at least one).
     epochs : int
-        Most CNN epochs; the weights of the epoch with the lowest validation loss are kept.
+        Most CNN epochs; the weights of the epoch with the highest validation accuracy are kept
+        (ties to the lower loss; :class:`ml.train.Hyperparameters`).
     patience : int
-        Stop a CNN run after this many epochs without a lower validation loss.
+        Stop a CNN run after this many epochs without a higher validation accuracy.
     batch_size : int
         CNN batch size.
     threads : int
@@ -218,7 +223,8 @@ def _cnn_runs(root: Path, split_set: str, seed: int, budget: BaselineBudget,
                             "n_parameters": run["model"]["n_parameters"],
                             "hyperparameters": run["hyperparameters"],
                             "input": run.get("input", "time"), "transform": run["transform"],
-                            "threads": budget.threads, "selection": "lowest validation loss"}
+                            "threads": budget.threads,
+                            "selection": SELECTION_WORDS[hyperparameters.select_on]}
     metrics = evaluate_ensemble(folders, root, out=root / BASELINE_DIR / split_set /
                                 f"cnn_ensemble-seed{seed}", split="test",
                                 threads=budget.threads, cache_dir=cache_dir)

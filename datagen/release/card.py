@@ -373,7 +373,7 @@ def _results_section(results: dict | None) -> str:
         f"(`ml.model.SeverityCNN`, {cnn['n_parameters']} parameters) on "
         f"{INPUT_WORDS.get(cnn.get('input', 'time'), cnn.get('input'))}; Adam with a "
         f"one-cycle learning rate, at most {cnn['hyperparameters']['epochs']} epochs, the "
-        "weights of the epoch with the lowest validation loss. The same CNN on the frequency "
+        f"weights of the epoch with the {_selection(cnn)}. The same CNN on the frequency "
         "axis (order bins mapped to Hz with the record's mean shaft speed, each training input "
         "turned by a random whole number of frames), and the ensemble of the two, the mean of "
         "their class probabilities (`ml.ensemble`). The indicators: computed order "
@@ -435,6 +435,12 @@ def regime_table(results: dict) -> str:
         lines.append(f"| {split_set} | {MODEL_NAMES.get(model, model)} | "
                      + " | ".join(cells) + " |")
     return "\n".join(lines)
+
+
+def _selection(cnn: dict) -> str:
+    """How the CNN's kept epoch was chosen (results without the key kept the lowest
+    validation loss)."""
+    return cnn.get("selection", "lowest validation loss")
 
 
 def _summary_rows(results: dict):

@@ -19,9 +19,10 @@ from ml.train import Hyperparameters
 def test_train_evaluate_baseline_end_to_end(dataset, tmp_path, capsys):
     run, baseline = str(tmp_path / "run"), str(tmp_path / "baseline")
     assert main(["train", str(dataset), "--out", run, "--epochs", "2", "--seed", "3",
-                 "--input", "time"]) == 0
+                 "--input", "time", "--select-on", "loss"]) == 0
     assert "best epoch" in capsys.readouterr().out
-    assert json.loads((tmp_path / "run" / "run.json").read_text())["seed"] == 3
+    info = json.loads((tmp_path / "run" / "run.json").read_text())
+    assert (info["seed"], info["hyperparameters"]["select_on"]) == (3, "loss")
     assert main(["evaluate", run, "--data", str(dataset), "--split", "test"]) == 0
     table = capsys.readouterr().out
     metrics = json.loads((tmp_path / "run" / "metrics-test.json").read_text())
@@ -57,8 +58,9 @@ def test_cli_defaults_match_the_library_defaults():
     parser = build_parser()
     args = parser.parse_args(["train", "DATA", "--out", "RUN"])
     hp, transform, order = Hyperparameters(), SpectrogramTransform(), OrderSpectrogramTransform()
-    assert (args.epochs, args.batch_size, args.lr, args.patience, args.schedule) == (
-        hp.epochs, hp.batch_size, hp.learning_rate, hp.patience, hp.schedule)
+    assert (args.epochs, args.batch_size, args.lr, args.patience, args.schedule,
+            args.select_on) == (hp.epochs, hp.batch_size, hp.learning_rate, hp.patience,
+                                hp.schedule, hp.select_on)
     assert (args.channel, args.window_s, args.hop_s) == (
         transform.channel, transform.window_s, transform.hop_s)
     assert (args.samples_per_rev, args.window_revs, args.hop_revs, args.input_revs) == (

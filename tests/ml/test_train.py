@@ -35,8 +35,9 @@ def test_run_folder_layout(trained_run, dataset):
     assert {"torch", "numpy", "python"} <= set(info["versions"])
     history = json.loads((trained_run / "history.json").read_text())
     assert [r["epoch"] for r in history["epochs"]] == list(range(1, TRAIN_EPOCHS + 1))
-    best = min(history["epochs"], key=lambda r: r["validation_loss"])
+    best = min(history["epochs"], key=lambda r: (-r["validation_accuracy"], r["validation_loss"]))
     assert history["best_epoch"] == best["epoch"] == info["best_epoch"]
+    assert history["selected_on"] == "validation_accuracy"
     assert len(list((trained_run / "cache").glob("*/spectrograms.npy"))) == 1
 
 
@@ -113,14 +114,17 @@ def test_bad_settings_are_refused_before_writing(dataset, tmp_path, kwargs, matc
 
 
 def test_hyperparameters_are_checked():
+    with pytest.raises(ParameterError, match=r"select_on: must be one of \['accuracy', 'loss'\], got 'auc'"):
+        Hyperparameters(select_on="auc")
     with pytest.raises(ParameterError, match="epochs"):
         Hyperparameters(epochs=0)
     with pytest.raises(ParameterError, match="learning_rate"):
         Hyperparameters(learning_rate=0.0)
 
 
-def test_early_stopping_keeps_the_best_validation_epoch(dataset, tmp_path):
-    hp = Hyperparameters(epochs=10, patience=2, learning_rate=1e-2)
+@pytest.mark.parametrize("select_on", ["accuracy", "loss"])
+def test_early_stopping_keeps_the_best_validation_epoch(dataset, tmp_path, select_on):
+    hp = Hyperparameters(epochs=10, patience=2, learning_rate=1e-2, select_on=select_on)
     train(dataset, tmp_path / "run", transform=TIME, hyperparameters=hp, progress=False)
     history = json.loads((tmp_path / "run" / "history.json").read_text())
     assert history["stopped_early"]
@@ -131,3 +135,6 @@ def test_early_stopping_keeps_the_best_validation_epoch(dataset, tmp_path):
     _, loss = predict(load_model(tmp_path / "run"), data.torch_dataset("validation", normalization))
     best = history["epochs"][history["best_epoch"] - 1]
     assert loss == pytest.approx(best["validation_loss"], rel=1e-6)
+    rule = {"accuracy": lambda r: (-r["validation_accuracy"], r["validation_loss"]),
+            "loss": lambda r: r["validation_loss"]}[select_on]
+    assert best == min(history["epochs"], key=rule)
