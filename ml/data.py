@@ -153,6 +153,12 @@ class SpectrogramTransform:
         """The frames do not wrap around a revolution: they run along the record's time."""
         return False
 
+    @property
+    def fixed_in_hz(self) -> bool:
+        """The spectral axis is in Hz, where the structure's resonances keep their bins at
+        every speed (:mod:`ml.ensemble`)."""
+        return True
+
     def compute(self, signals: dict[str, np.ndarray], fs_hz: float) -> np.ndarray:
         """Spectrograms ``(rows, n_freq_bins, n_frames)`` of a batch of records, as float32."""
         return self(_readonly_tensor(signals[self.channel]), fs_hz).numpy()

@@ -29,6 +29,8 @@ class ScoredRun:
     probabilities: np.ndarray  # (n, n_classes) softmax probabilities of the same rows
     loss: float  # mean cross-entropy
     metadata: pd.DataFrame  # the rows' metadata, same order
+    train_speed_hz: tuple[float, float]  # least and greatest mean_speed_hz of the run's train rows
+    fixed_in_hz: bool  # the run's input keeps the resonances' bins at every speed
 
     @property
     def class_names(self) -> list[str]:
@@ -103,5 +105,8 @@ def score_run(
                             dropout=info["model"]["dropout"], seed=0)
         model.load_state_dict(torch.load(run / "model.pt", map_location="cpu", weights_only=True))
         probabilities, loss = predict_proba(model.to(device), dataset, device=device)
+        speeds = spectrograms.metadata("train")["mean_speed_hz"]
     return ScoredRun(info=info, labels=dataset.labels.numpy(), probabilities=probabilities,
-                     loss=loss, metadata=dataset.metadata)
+                     loss=loss, metadata=dataset.metadata,
+                     train_speed_hz=(float(speeds.min()), float(speeds.max())),
+                     fixed_in_hz=spectrograms.transform.fixed_in_hz)

@@ -198,6 +198,11 @@ class OrderSpectrogramTransform(AngleGridInput):
         """The frames run along the record's revolutions and do not wrap."""
         return False
 
+    @property
+    def fixed_in_hz(self) -> bool:
+        """The spectral axis is orders, where the structure's resonances move with the speed."""
+        return False
+
     def record(self, x: np.ndarray, speed_hz: np.ndarray, fs_hz: float) -> np.ndarray:
         """Log-amplitude order spectrogram ``(n_bins, n_frames)`` of one record (``speed_hz``:
         the trace of the angle source, the speed or the tacho pulses).

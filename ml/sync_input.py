@@ -180,6 +180,12 @@ class SynchronousSpectrogramTransform(AngleGridInput):
         return True
 
     @property
+    def fixed_in_hz(self) -> bool:
+        """The spectral axis is Hz alone (``axis="frequency"``), where the structure's
+        resonances keep their bins at every speed; orders move them."""
+        return self.axis == "frequency"
+
+    @property
     def bins_per_part(self) -> int:
         """Bins per transformed signal: the :attr:`order_bins`, the ``frequency_bins``, or
         both, by :attr:`axis`."""

@@ -57,13 +57,16 @@ def _evaluate(args: argparse.Namespace) -> int:
         if args.out is not None:
             raise ParameterError("--out", str(args.out), "left out when one run is scored "
                                  "(its metrics go into the run folder)")
+        if args.rule is not None:
+            raise ParameterError("--rule", args.rule, "left out when one run is scored")
         metrics = evaluate(args.run[0], args.data, **options)
         folder = args.run[0]
     else:
         if args.out is None:
             raise ParameterError("--out", None, "a folder for the ensemble's metrics when "
                                  f"{len(args.run)} runs are scored")
-        metrics = evaluate_ensemble(args.run, args.data, out=args.out, **options)
+        metrics = evaluate_ensemble(args.run, args.data, out=args.out,
+                                    rule=args.rule or "mean", **options)
         folder = args.out
     print(format_table(metrics))
     print(f"wrote {Path(folder) / f'metrics-{args.split}.json'}")
@@ -172,11 +175,15 @@ def add_ml_commands(sub) -> None:
     p = sub.add_parser("evaluate", help="score a trained run (or the mean of several) on one "
                        "split of its dataset")
     p.add_argument("run", type=Path, nargs="+", help="run folder written by 'datagen train'; "
-                   "several: their uniform ensemble (mean class probability)")
+                   "several: their ensemble (--rule)")
     p.add_argument("--data", type=Path, required=True, help="the dataset the run was trained on")
     p.add_argument("--split", default="test", help="split to score (default: test)")
     p.add_argument("--out", type=Path, default=None,
                    help="folder for the ensemble's metrics (with several runs)")
+    p.add_argument("--rule", choices=["mean", "speed_gated"], default=None,
+                   help="with several runs: the mean class probability (default), or that of "
+                        "the members that may read each record (order-axis runs only within "
+                        "their training speeds)")
     _add_device(p)
     p.set_defaults(func=_evaluate)
 

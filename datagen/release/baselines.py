@@ -63,6 +63,10 @@ RESULTS_SCHEMA = "gearbox-datagen/release-results/2"
 SELECTION_WORDS = {"accuracy": "highest validation accuracy (ties to the lower loss)",
                    "loss": "lowest validation loss"}
 """How a run's ``select_on`` reads in the model descriptions."""
+ENSEMBLE_RULE = "speed_gated"
+"""How the release combines its two CNNs (:data:`ml.ensemble.RULES`; releases before 1.3.0
+and 2.2.0 took the plain mean): outside the speeds it was trained on, the order-axis member
+abstains."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -182,8 +186,8 @@ def cnn_members(channel: str = CHANNEL) -> dict[str, tuple[object, dict[str, obj
 
     ``cnn`` reads the default input (:func:`ml.inputs.default_transform`, orders);
     ``cnn_frequency`` the same input on the frequency axis, turned by a random whole number of
-    frames in training (``axis="frequency"``, ``circular_shift``). ``cnn_ensemble`` is the mean
-    of their class probabilities (:mod:`ml.ensemble`).
+    frames in training (``axis="frequency"``, ``circular_shift``). ``cnn_ensemble`` combines
+    their class probabilities by :data:`ENSEMBLE_RULE` (:mod:`ml.ensemble`).
     """
     from dataclasses import replace
 
@@ -199,7 +203,7 @@ def _cnn_runs(root: Path, split_set: str, seed: int, budget: BaselineBudget,
     """Both CNNs of :func:`cnn_members` and their ensemble on one split set and seed; the
     ensemble's ``fit_s`` is the time of all three."""
     start = time.perf_counter()
-    from ml.ensemble import evaluate_ensemble
+    from ml.ensemble import RULES, evaluate_ensemble
     from ml.evaluate import evaluate
     from ml.train import Hyperparameters, train
 
@@ -226,11 +230,12 @@ def _cnn_runs(root: Path, split_set: str, seed: int, budget: BaselineBudget,
                             "threads": budget.threads,
                             "selection": SELECTION_WORDS[hyperparameters.select_on]}
     metrics = evaluate_ensemble(folders, root, out=root / BASELINE_DIR / split_set /
-                                f"cnn_ensemble-seed{seed}", split="test",
+                                f"cnn_ensemble-seed{seed}", split="test", rule=ENSEMBLE_RULE,
                                 threads=budget.threads, cache_dir=cache_dir)
     seconds = time.perf_counter() - start
     entries.append(entry_of(split_set, "cnn_ensemble", seed, metrics, seconds))
-    described["cnn_ensemble"] = {"members": list(members), "rule": "mean class probability"}
+    described["cnn_ensemble"] = {"members": list(members), "rule": RULES[ENSEMBLE_RULE],
+                                 "rule_key": ENSEMBLE_RULE}
     return entries, described, seconds
 
 

@@ -375,8 +375,8 @@ def _results_section(results: dict | None) -> str:
         f"one-cycle learning rate, at most {cnn['hyperparameters']['epochs']} epochs, the "
         f"weights of the epoch with the {_selection(cnn)}. The same CNN on the frequency "
         "axis (order bins mapped to Hz with the record's mean shaft speed, each training input "
-        "turned by a random whole number of frames), and the ensemble of the two, the mean of "
-        "their class probabilities (`ml.ensemble`). The indicators: computed order "
+        "turned by a random whole number of frames), and the ensemble of the two: the "
+        f"{_ensemble_rule(results)} (`ml.ensemble`). The indicators: computed order "
         "tracking on `speed_hz`, the synchronous average, its residual and difference signals "
         "over every mesh harmonic in the order band, FM0, FM4, M6A, M8A, NA4, NB4, energy "
         "ratio, sideband level factor, sideband energy ratio, per-tooth residual energy peak "
@@ -435,6 +435,17 @@ def regime_table(results: dict) -> str:
         lines.append(f"| {split_set} | {MODEL_NAMES.get(model, model)} | "
                      + " | ".join(cells) + " |")
     return "\n".join(lines)
+
+
+def _ensemble_rule(results: dict) -> str:
+    """How the CNN ensemble combines its members, in words (results before 1.3.0 and 2.2.0
+    took the plain mean and carry no ``rule_key``)."""
+    if (results["models"].get("cnn_ensemble") or {}).get("rule_key") != "speed_gated":
+        return "mean of their class probabilities"
+    return ("mean class probability of the members that may read each record: a record whose "
+            "mean shaft speed lies outside the range of the order-axis member's train records "
+            "is left to the frequency-axis member, whose spectral axis keeps the structure's "
+            "resonances in their bins at every speed")
 
 
 def _selection(cnn: dict) -> str:

@@ -43,6 +43,8 @@ def test_train_evaluate_baseline_end_to_end(dataset, tmp_path, capsys):
     (["evaluate", "{run}", "{run}", "--data", "{data}"],
      "--out: must be a folder for the ensemble's metrics when 2 runs are scored"),
     (["evaluate", "{run}", "--data", "{data}", "--out", "{new}"], "--out: must be left out when"),
+    (["evaluate", "{run}", "--data", "{data}", "--rule", "speed_gated"],
+     "--rule: must be left out when one run is scored, got 'speed_gated'"),
 ])
 def test_bad_input_exits_2_with_a_message(args, message, dataset, other_dataset, trained_run,
                                           tmp_path, capsys):

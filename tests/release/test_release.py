@@ -14,7 +14,7 @@ import pytest
 from datagen.cli import main
 from datagen.dataset.config import SPLITS
 from datagen.release.pipeline import check_layout, is_release
-from datagen.release.baselines import METRICS, MODELS, RESULTS_SCHEMA, SEEDS
+from datagen.release.baselines import METRICS, MODELS, RESULTS_SCHEMA, SEEDS, SELECTION_WORDS
 from datagen.dataset.card import parse_front_matter
 from datagen.dataset.manifest import read_manifest
 from datagen.dataset.reader import open_dataset
@@ -112,6 +112,9 @@ def test_results_json_has_every_run_and_a_summary_over_the_seeds(released):
     assert set(results["timing_s"]) == {"build", "indicators", "cnn", "forest", "ceiling",
                                         "baselines"}
     assert results["models"]["cnn"]["hyperparameters"]["epochs"] == 1
+    for model in ("cnn", "cnn_frequency"):  # each run keeps its best validation accuracy
+        assert results["models"][model]["hyperparameters"]["select_on"] == "accuracy"
+        assert results["models"][model]["selection"] == SELECTION_WORDS["accuracy"]
     assert (released / "baselines" / "cross_snr" / "cnn-seed42" / "model.pt").is_file()
     frequency = results["models"]["cnn_frequency"]
     assert frequency["transform"]["axis"] == "frequency"
@@ -182,6 +185,18 @@ def test_v2_is_v1_plus_the_realistic_chain_and_the_load_that_keeps_contact():
     assert v2.noise.color_alpha.support[0] > 0.0 and v2.noise.tones
     # ten times v1's load: below it the ISO-graded pairs lose contact (see the config)
     assert min(v2.operating.load_nm.support) >= 10 * min(v1.operating.load_nm.support)
+
+
+def test_release_configs_pin_the_step_that_meets_the_line_bar():
+    from datagen.dataset.config import load_config
+    from datagen.physics.step_plan import DEFAULT_STEP_S
+
+    root = Path(V1).parent
+    for name in ("benchmark-v1", "benchmark-v1-mini", "benchmark-v2", "benchmark-small",
+                 "prognostics-v1", "prognostics-mini"):
+        text = (root / f"{name}.toml").read_text()
+        assert "max_step_s = 2.5e-5" in text, name  # pinned, not left to the default
+        assert load_config(root / f"{name}.toml").signal.max_step_s == DEFAULT_STEP_S, name
 
 
 def test_the_v1_config_is_the_benchmark_the_issue_asks_for():
