@@ -30,11 +30,15 @@ class ScoredRun:
     loss: float  # mean cross-entropy
     metadata: pd.DataFrame  # the rows' metadata, same order
     train_speed_hz: tuple[float, float]  # least and greatest mean_speed_hz of the run's train rows
-    fixed_in_hz: bool  # the run's input keeps the resonances' bins at every speed
 
     @property
     def class_names(self) -> list[str]:
         return list(self.info["class_names"])
+
+    @property
+    def fixed_in_hz(self) -> bool:
+        """The run's input keeps the structure's resonances in their bins at every speed."""
+        return transform_from_run(self.info).fixed_in_hz
 
 
 def evaluate(run: str | os.PathLike, data: str | os.PathLike, *, split: str = "test",
@@ -108,5 +112,4 @@ def score_run(
         speeds = spectrograms.metadata("train")["mean_speed_hz"]
     return ScoredRun(info=info, labels=dataset.labels.numpy(), probabilities=probabilities,
                      loss=loss, metadata=dataset.metadata,
-                     train_speed_hz=(float(speeds.min()), float(speeds.max())),
-                     fixed_in_hz=spectrograms.transform.fixed_in_hz)
+                     train_speed_hz=(float(speeds.min()), float(speeds.max())))

@@ -87,11 +87,14 @@ def _scored(probabilities, speeds, train_speed_hz, fixed_in_hz):
     from ml.evaluate import ScoredRun
 
     rows = len(speeds)
-    return ScoredRun(info={"dataset_hash": "h", "split_set": None, "class_names": ["a", "b"]},
+    kind = {"input": "time", "transform": {}} if fixed_in_hz else {"input": "order",
+                                                                   "transform": {}}
+    return ScoredRun(info={"dataset_hash": "h", "split_set": None, "class_names": ["a", "b"],
+                           **kind},
                      labels=np.zeros(rows, int), probabilities=np.asarray(probabilities, float),
                      loss=0.0, metadata=pd.DataFrame({"sample_id": np.arange(rows),
                                                       "mean_speed_hz": speeds}),
-                     train_speed_hz=train_speed_hz, fixed_in_hz=fixed_in_hz)
+                     train_speed_hz=train_speed_hz)
 
 
 def test_the_speed_gate_leaves_records_off_the_training_speeds_to_the_hz_axis_member():
