@@ -12,12 +12,15 @@ import math
 import numpy as np
 import pytest
 
-from datagen.physics import GearPair, MeshTable, RootCrack, SampleGrid, Scenario, draw_gear_errors
+from datagen.physics import (
+    GearPair, MeshTable, RootCrack, SampleGrid, Scenario, draw_gear_errors, simulate,
+)
 from datagen.physics.simulation import assemble_response
 from datagen.physics.mesh_table import exact_coefficients
 from datagen.physics.reference import ExactCoefficients, TableCoefficients, solve_reference
 from datagen.physics.solver import solve_fast
-from datagen.physics.speed import SinusoidalSpeed
+from datagen.physics.speed import ConstantSpeed, SinusoidalSpeed
+from datagen.physics.step_plan import MAX_STEP_S
 
 ACCELERATIONS = ("accel_pinion_x", "accel_pinion_y", "accel_gear_x", "accel_gear_y")
 
@@ -92,7 +95,6 @@ def test_fast_solver_on_a_rectangular_stiffness_table():
 
 
 def test_line_of_action_outputs_do_not_depend_on_the_friction_modes(cracked):
-    from datagen.physics import simulate
 
     pair, crack = cracked
     scenario = Scenario(pair=pair, table=MeshTable.from_model(pair, crack),
@@ -102,3 +104,25 @@ def test_line_of_action_outputs_do_not_depend_on_the_friction_modes(cracked):
     light = simulate(scenario, grid, outputs=("accel_pinion_y", "speed_hz"))
     assert set(light.arrays) == {"accel_pinion_y", "speed_hz"}
     np.testing.assert_allclose(light["accel_pinion_y"], full["accel_pinion_y"], rtol=0, atol=1e-9)
+
+
+def test_solver_is_exact_between_breakpoints_when_the_forcing_is_constant(cracked):
+    """With every segment's coefficients frozen at their mean and a constant speed and load,
+    the forcing in each segment type's reference frame is constant, and ETDRK4 integrates a
+    constant forcing exactly: the step-size error is then rounding, at one step per sample as
+    at four, through the anti-aliasing chain (measured: 4e-11 of the peak). So this checks
+    everything but the integration of the coefficients' variation within the segments
+    (exponentials, cut steps, changes of type, the filter lanes) to 1e-9; on the smooth table
+    that variation leaves 5e-4 to 1.4e-3 of the peak at one step per sample."""
+    pair, crack = cracked
+    smooth = MeshTable.from_model(pair, crack)
+    frozen = MeshTable(bounds=smooth.bounds, values=np.ascontiguousarray(
+        np.broadcast_to(smooth.values.mean(axis=1, keepdims=True), smooth.values.shape)))
+    grid = SampleGrid(duration_s=0.2)
+    for table, (low, high) in ((frozen, (0.0, 1e-9)), (smooth, (1e-4, 1e-2))):
+        scenario = Scenario(pair=pair, table=table, profile=ConstantSpeed(mean_hz=15.0))
+        coarse = simulate(scenario, grid, max_step_s=MAX_STEP_S)
+        fine = simulate(scenario, grid, max_step_s=MAX_STEP_S / 4)
+        for name in ACCELERATIONS:
+            error = np.abs(coarse[name] - fine[name]).max() / np.abs(fine[name]).max()
+            assert low <= error <= high, (name, error)
