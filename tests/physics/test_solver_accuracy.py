@@ -95,7 +95,6 @@ def test_fast_solver_on_a_rectangular_stiffness_table():
 
 
 def test_line_of_action_outputs_do_not_depend_on_the_friction_modes(cracked):
-
     pair, crack = cracked
     scenario = Scenario(pair=pair, table=MeshTable.from_model(pair, crack),
                         profile=SinusoidalSpeed(mean_hz=15.0, fluctuation=0.05, modulation_hz=1.0))
