@@ -34,7 +34,18 @@ solver's error puts lines off the shaft orders into a record: healthy pair, cons
 2 s at 20 kHz through the anti-aliasing chain, the strongest is 1.7e-4 of the strongest line at
 50 us (generator 0.3.0's default) and 6.4e-6 at 25 us, under the 1e-5 that the chain's own
 aliasing is held to; the price is twice the steps (a record through the chain takes about
-1.4 times as long, ``datagen bench``)."""
+1.4 times as long, ``datagen bench``).
+
+Where those lines come from: the integration of the mesh coefficients' variation within the
+table segments. With every segment's coefficients frozen at their mean the solver is exact at
+any step (4e-11; ``tests/physics/test_solver_accuracy.py``). The error is concentrated in the
+ringing after a pair enters contact (95 % of its energy in the first quarter of the mesh
+cycle); the lines sit at images of mesh harmonics 19-27 about the step rate, beside the mesh
+modes (6.2-6.5 kHz). At 50 us none of these brings the strongest under 1e-4: cutting the
+steps at breakpoints into two or four parts, a table 16 times as fine (1025 nodes), or eight
+reference systems per segment with no friction (which shrink k_m - k_ref but not its rate of
+change). Steps must land on the samples, so 50 us (one per sample) is the longest, and at
+20 kHz no step between 25 and 50 us exists."""
 
 
 @dataclass(frozen=True)
