@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import json
 import subprocess
 import sys
@@ -78,6 +79,31 @@ def test_cli_defaults_match_the_library_defaults():
     assert args.circular_shift is hp.circular_shift is False
     assert args.input == DEFAULT_INPUT
     assert (args.seed, args.device, args.threads, args.split_set) == (0, "cpu", 1, None)
+
+
+def _choices(parser, command, option):
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    return next(a.choices for a in sub.choices[command]._actions if option in a.option_strings)
+
+
+def test_cli_choices_are_the_library_vocabularies():
+    """The ml commands list their choices by hand (reading them would import torch at
+    registration); this keeps each list the library's own."""
+    from datagen.analysis.tacho_tracking import ANGLE_CHANNELS
+    from ml.ensemble import RULES
+    from ml.inputs import INPUTS
+    from ml.sync_input import AXES, PARTS
+    from ml.train import DEVICES, SCHEDULES, SELECTIONS
+
+    parser = build_parser()
+    expected = {("train", "--device"): DEVICES, ("train", "--schedule"): SCHEDULES,
+                ("train", "--select-on"): SELECTIONS, ("train", "--input"): INPUTS,
+                ("train", "--parts"): PARTS, ("train", "--axis"): AXES,
+                ("train", "--angle"): ANGLE_CHANNELS, ("evaluate", "--rule"): RULES,
+                ("evaluate", "--device"): DEVICES, ("baseline", "--angle"): ANGLE_CHANNELS,
+                ("prognose", "--angle"): ANGLE_CHANNELS}
+    for (command, option), vocabulary in expected.items():
+        assert sorted(_choices(parser, command, option)) == sorted(vocabulary), (command, option)
 
 
 def test_registering_the_ml_commands_imports_neither_torch_nor_sklearn():
