@@ -40,11 +40,11 @@ Where those lines come from: the integration of the mesh coefficients' variation
 table segments. With every segment's coefficients frozen at their mean the solver is exact at
 any step (4e-11; ``tests/physics/test_solver_accuracy.py``). The error is concentrated in the
 ringing after a pair enters contact (95 % of its energy in the first quarter of the mesh
-cycle); the lines sit at images of mesh harmonics 19-27 about the step rate, beside the mesh
-modes (6.2-6.5 kHz). At 50 us none of these brings the strongest under 1e-4: cutting the
-steps at breakpoints into two or four parts, a table 16 times as fine (1025 nodes), or eight
-reference systems per segment with no friction (which shrink k_m - k_ref but not its rate of
-change). Steps must land on the samples, so 50 us (one per sample) is the longest, and at
+cycle). At 50 us the strongest lines are the images about the 20-kHz step rate of mesh
+harmonics 43-51, which land at 5.5-7.7 kHz beside the mesh modes (5.2-6.5 kHz). None of these
+brings them under 1e-4 there: cutting the steps at breakpoints into two or four parts, a table
+16 times as fine (1025 nodes), eight reference systems per segment with no friction (which
+shrink k_m - k_ref but not its rate of change). Steps must land on the samples, so 50 us (one per sample) is the longest, and at
 20 kHz no step between 25 and 50 us exists."""
 
 
