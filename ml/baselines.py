@@ -37,6 +37,7 @@ from datagen.dataset.reader import Dataset, open_dataset
 from datagen.dataset.shards import read_shard
 from datagen.errors import ParameterError, require_int
 from ml.data import dataset_hash, split_assignment, split_rows
+from ml.fault_scores import fault_classes
 from ml.metrics import compute_metrics, write_metrics
 from ml.train import check_run_folder, clear_run_folder, write_json
 
@@ -143,6 +144,7 @@ def run_baselines(
         )
     labels = dataset.metadata["label"].to_numpy()
     class_names = list(dataset.file_metadata["class_names"])
+    classes = fault_classes(dataset.metadata, len(class_names))
 
     validation_rows = (
         split_rows(dataset.metadata, assignment, "validation")
@@ -175,6 +177,7 @@ def run_baselines(
                 class_names=class_names,
                 metadata=dataset.metadata.iloc[rows],
                 probabilities=probabilities,
+                fault_classes=classes,
             )
             document = {"model": name, "dataset_hash": data_hash, "split_set": split_set, **metrics}
             write_metrics(out / name, split, document)

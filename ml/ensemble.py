@@ -117,6 +117,7 @@ def evaluate_ensemble(
         class_names=first.class_names,
         metadata=first.metadata,
         probabilities=probabilities,
+        fault_classes=first.fault_classes,
     )
     chosen = probabilities[np.arange(len(first.labels)), first.labels]
     loss = float(-np.mean(np.log(np.maximum(chosen, np.finfo(float).tiny))))

@@ -12,6 +12,7 @@ import pandas as pd
 import torch
 
 from ml.data import Normalization, open_data
+from ml.fault_scores import FaultClasses, fault_classes
 from ml.inputs import transform_from_run
 from ml.metrics import compute_metrics, write_metrics
 from ml.model import SeverityCNN
@@ -30,6 +31,9 @@ class ScoredRun:
     loss: float  # mean cross-entropy
     metadata: pd.DataFrame  # the rows' metadata, same order
     train_speed_hz: tuple[float, float]  # least and greatest mean_speed_hz of the run's train rows
+    fault_classes: FaultClasses | None = (
+        None  # fault type and severity per class (multi-fault data)
+    )
 
     @property
     def class_names(self) -> list[str]:
@@ -75,6 +79,7 @@ def evaluate(
         class_names=scored.class_names,
         metadata=scored.metadata,
         probabilities=scored.probabilities,
+        fault_classes=scored.fault_classes,
     )
     document = {
         "model": "cnn",
@@ -140,4 +145,5 @@ def score_run(
         loss=loss,
         metadata=dataset.metadata,
         train_speed_hz=(float(speeds.min()), float(speeds.max())),
+        fault_classes=fault_classes(spectrograms.dataset.metadata, len(info["class_names"])),
     )

@@ -21,6 +21,12 @@ import numpy as np
 import pandas as pd
 
 from datagen.dataset.files import atomic_write_bytes, atomic_write_text
+from ml.fault_scores import (
+    FaultClasses,
+    fault_type_accuracy,
+    faulty_auroc,
+    severity_spearman_per_type,
+)
 from ml.ordinal import (
     accuracy_per_group,
     crack_score,
@@ -54,6 +60,7 @@ def compute_metrics(
     class_names: list[str],
     metadata: pd.DataFrame,
     probabilities: np.ndarray | None = None,
+    fault_classes: FaultClasses | None = None,
 ) -> dict[str, object]:
     """Metrics of predicted against true class indices.
 
@@ -69,6 +76,9 @@ def compute_metrics(
     probabilities : array_like, shape (n, len(class_names)), optional
         Predicted class probabilities; the scores of :mod:`ml.ordinal` use them when given
         (class 0 is the healthy class), else the predicted class.
+    fault_classes : FaultClasses, optional
+        The fault type and severity of every class of a multi-fault dataset
+        (:func:`ml.fault_scores.fault_classes`); the scores then follow :mod:`ml.fault_scores`.
 
     Returns
     -------
@@ -81,7 +91,11 @@ def compute_metrics(
         class absent from ``labels``); ``per_condition`` (condition -> list of bins, each with
         ``bin``, ``low``, ``high``, ``n_samples`` and ``accuracy``); ``per_regime`` (regime ->
         ``n_samples``, ``accuracy``; empty without a ``regime`` column); ``healthy_auroc`` and
-        ``severity_spearman`` (``None`` where undefined or without ``crack_ratio``).
+        ``severity_spearman`` (``None`` where undefined or without ``crack_ratio``). With
+        ``fault_classes``: ``fault_type_accuracy``, ``healthy_auroc`` of faulty against
+        healthy rows, ``severity_spearman_per_type`` and ``severity_spearman`` their mean over
+        the defined types; else ``fault_type_accuracy`` is ``None`` and
+        ``severity_spearman_per_type`` empty.
 
     Examples
     --------
@@ -119,7 +133,11 @@ def compute_metrics(
             raise ValueError(
                 f"probabilities {probabilities.shape} must have shape ({len(labels)}, {n_classes})"
             )
-    ratio = metadata["crack_ratio"].to_numpy(float) if "crack_ratio" in metadata else None
+    scores = (
+        _crack_scores(predictions, probabilities, metadata)
+        if fault_classes is None
+        else _fault_scores(labels, predictions, probabilities, metadata, fault_classes)
+    )
     return {
         "n_samples": int(len(labels)),
         "accuracy": float(correct.mean()),
@@ -141,14 +159,41 @@ def compute_metrics(
             if "regime" in metadata
             else {}
         ),
-        "healthy_auroc": (
-            None if ratio is None else healthy_auroc(ratio, crack_score(predictions, probabilities))
+        **scores,
+    }
+
+
+def _crack_scores(predictions, probabilities, metadata) -> dict[str, object]:
+    """Detection and ordinal scores of a crack dataset (:mod:`ml.ordinal`)."""
+    if "crack_ratio" not in metadata:
+        return {
+            "healthy_auroc": None,
+            "severity_spearman": None,
+            "fault_type_accuracy": None,
+            "severity_spearman_per_type": {},
+        }
+    ratio = metadata["crack_ratio"].to_numpy(float)
+    return {
+        "healthy_auroc": healthy_auroc(ratio, crack_score(predictions, probabilities)),
+        "severity_spearman": severity_spearman(
+            ratio, predicted_severity(predictions, probabilities)
         ),
-        "severity_spearman": (
-            None
-            if ratio is None
-            else severity_spearman(ratio, predicted_severity(predictions, probabilities))
-        ),
+        "fault_type_accuracy": None,
+        "severity_spearman_per_type": {},
+    }
+
+
+def _fault_scores(labels, predictions, probabilities, metadata, classes) -> dict[str, object]:
+    """Fault-type, detection and within-type severity scores (:mod:`ml.fault_scores`)."""
+    per_type = severity_spearman_per_type(
+        labels, predictions, probabilities, metadata["fault_severity"].to_numpy(float), classes
+    )
+    defined = [rho for rho in per_type.values() if rho is not None]
+    return {
+        "healthy_auroc": faulty_auroc(labels, predictions, probabilities, classes),
+        "severity_spearman": float(np.mean(defined)) if defined else None,
+        "fault_type_accuracy": fault_type_accuracy(labels, predictions, classes),
+        "severity_spearman_per_type": per_type,
     }
 
 
@@ -219,8 +264,7 @@ def format_table(metrics: dict[str, object]) -> str:
         f"  accuracy {metrics['accuracy']:.4f}   balanced accuracy "
         f"{metrics['balanced_accuracy']:.4f}   macro-F1 {metrics['macro_f1']:.4f}   "
         f"severity MAE {metrics['severity_mae']:.4f} classes",
-        f"  AUROC healthy vs cracked {_score(metrics.get('healthy_auroc'))}   Spearman "
-        f"severity vs crack ratio {_score(metrics.get('severity_spearman'))}",
+        _ordinal_line(metrics),
         "  recall per class: "
         + ", ".join(
             f"{name} {_score(r)}" for name, r in metrics.get("recall_per_class", {}).items()
@@ -243,6 +287,21 @@ def format_table(metrics: dict[str, object]) -> str:
         for name, g in metrics.get("per_regime", {}).items()
     ]
     return "\n".join(lines)
+
+
+def _ordinal_line(metrics: dict[str, object]) -> str:
+    """The detection and severity scores of :func:`format_table`, worded for the dataset."""
+    if metrics.get("fault_type_accuracy") is None:
+        return (
+            f"  AUROC healthy vs cracked {_score(metrics.get('healthy_auroc'))}   Spearman "
+            f"severity vs crack ratio {_score(metrics.get('severity_spearman'))}"
+        )
+    per_type = metrics.get("severity_spearman_per_type", {})
+    return (
+        f"  fault-type accuracy {_score(metrics['fault_type_accuracy'])}   AUROC healthy vs "
+        f"faulty {_score(metrics.get('healthy_auroc'))}\n  Spearman severity within type: "
+        + ", ".join(f"{kind} {_score(rho)}" for kind, rho in per_type.items())
+    )
 
 
 def _score(value: float | None) -> str:

@@ -29,6 +29,8 @@ KEYS = {
     "per_regime",
     "healthy_auroc",
     "severity_spearman",
+    "fault_type_accuracy",  # None on a crack dataset (ml.fault_scores)
+    "severity_spearman_per_type",
 }
 
 
