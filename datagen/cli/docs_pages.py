@@ -140,11 +140,33 @@ def release_file(
         document["metrics"] = _prognostics_metrics(results)
     else:
         document.update(_classification_tables(results))
+        document.update(_fault_tables(results, [c["name"] for c in resolved.get("classes", [])]))
     return document
 
 
+def _fault_tables(results: dict, class_names: list[str]) -> dict:
+    """A multi-fault release's per-class recall and within-type severity tables (empty for
+    other releases)."""
+    from datagen.release.fault_card import cell_rows, is_fault_results
+
+    if not is_fault_results(results):
+        return {}
+    tables = {}
+    for name, key in (
+        ("recall_per_class", "recall_per_class"),
+        ("severity_within_type", "severity_spearman_per_type"),
+    ):
+        split_sets, rows = cell_rows(results, key, class_names)
+        tables[name] = {
+            "cells": "indicators / CNN / noise-free ceiling",
+            "split_sets": split_sets,
+            "rows": rows,
+        }
+    return tables
+
+
 def _classification_tables(results: dict) -> dict:
-    from datagen.release.card import METRIC_NAMES, MODEL_NAMES, _summary_rows
+    from datagen.release.card import MODEL_NAMES, _summary_rows, metric_label
 
     rows = list(_summary_rows(results))
     regimes = sorted({r for _, _, scores in rows for r in scores.get("per_regime", {})})
@@ -154,7 +176,7 @@ def _classification_tables(results: dict) -> dict:
 
     return {
         "metrics": {
-            "columns": [{"key": m, "label": METRIC_NAMES[m]} for m in results["metrics"]],
+            "columns": [{"key": m, "label": metric_label(m, results)} for m in results["metrics"]],
             "rows": [
                 {
                     "split_set": split_set,
@@ -303,7 +325,27 @@ def _release_section(document: dict) -> str:
     lines += [metrics_table(document), ""]
     if document["kind"] != "prognostics":
         lines += ["Test accuracy per regime (mean over the seeds):", "", regime_table(document), ""]
+    lines += _fault_sections(document)
     return "\n".join(lines)
+
+
+def _fault_sections(document: dict) -> list[str]:
+    """The per-class recall and within-type severity tables of a multi-fault release file."""
+    from datagen.release.fault_card import cell_table
+
+    lines = []
+    for key, words, head in (
+        ("recall_per_class", "Test recall per class", "class"),
+        ("severity_within_type", "Spearman severity within each fault type", "fault type"),
+    ):
+        if table := document.get(key):
+            lines += [
+                f"{words} (mean over the seeds; each cell {table['cells']}):",
+                "",
+                cell_table(head, table["split_sets"], table["rows"]),
+                "",
+            ]
+    return lines
 
 
 def results_page(root: str | os.PathLike) -> str:

@@ -23,11 +23,13 @@ metrics). :func:`results_document` collects the test scores into the
     one entry per split set, model and seed: ``accuracy``, ``balanced_accuracy``,
     ``macro_f1``, ``healthy_auroc``, ``severity_spearman`` (:mod:`ml.ordinal`),
     ``severity_mae``, ``recall_per_class``, ``per_regime`` (regime -> accuracy), ``n_test``
-    and ``fit_s`` (seconds in that run); model ``ceiling`` is the indicator baseline on the
-    noise-free twin (:mod:`datagen.release.ceiling`);
+    and ``fit_s`` (seconds in that run), and on a multi-fault dataset ``fault_type_accuracy``
+    and ``severity_spearman_per_type`` (:mod:`ml.fault_scores`); model ``ceiling`` is the
+    indicator baseline on the noise-free twin (:mod:`datagen.release.ceiling`);
 ``summary``
-    ``{split set: {model: {metric: {"mean", "std", "values"}, "per_regime": {...}}}}``, std
-    with ddof 1;
+    ``{split set: {model: {metric: {"mean", "std", "values"}, "per_regime": {...},
+    "recall_per_class": {...}}}}``, std with ddof 1 (and ``severity_spearman_per_type`` on a
+    multi-fault dataset);
 ``ceiling``
     the noise-free twin's config and content hashes and times (``None`` without it);
 ``timing_s``
@@ -57,6 +59,16 @@ MODELS = ("cnn", "cnn_frequency", "cnn_ensemble", "indicators", "majority", "cei
 """Models of the results, in table order; ``ceiling`` is :mod:`datagen.release.ceiling`."""
 METRICS = ("accuracy", "balanced_accuracy", "macro_f1", "healthy_auroc", "severity_spearman")
 """Test metrics in the results table (the last two ``None`` where undefined)."""
+FAULT_METRICS = (
+    "accuracy",
+    "balanced_accuracy",
+    "macro_f1",
+    "fault_type_accuracy",
+    "healthy_auroc",
+    "severity_spearman",
+)
+"""Test metrics of a multi-fault release (:mod:`ml.fault_scores`): ``healthy_auroc`` ranks
+faulty against healthy records and ``severity_spearman`` is the mean within-type correlation."""
 BASELINE_DIR = "baselines"
 CHANNEL = "accel_pinion_y"
 RESULTS_SCHEMA = "gearbox-datagen/release-results/2"
@@ -334,7 +346,7 @@ def chosen_classifier(folder: Path) -> dict[str, object]:
 
 def entry_of(split_set: str, model: str, seed: int, metrics: dict, seconds: float) -> dict:
     """One ``runs`` entry of ``results.json``: the test metrics of one model, seed, split set."""
-    return {
+    entry = {
         "split_set": split_set,
         "model": model,
         "seed": seed,
@@ -344,6 +356,16 @@ def entry_of(split_set: str, model: str, seed: int, metrics: dict, seconds: floa
         "n_test": int(metrics["n_samples"]),
         "fit_s": round(seconds, 3),
     }
+    if metrics.get("fault_type_accuracy") is not None:
+        entry["fault_type_accuracy"] = float(metrics["fault_type_accuracy"])
+        entry["severity_spearman_per_type"] = dict(metrics["severity_spearman_per_type"])
+    return entry
+
+
+def metrics_of(runs: list[dict]) -> tuple[str, ...]:
+    """The table metrics of ``runs``: :data:`FAULT_METRICS` if they score fault types, else
+    :data:`METRICS`."""
+    return FAULT_METRICS if any("fault_type_accuracy" in r for r in runs) else METRICS
 
 
 def _number(value: float | None) -> float | None:
@@ -355,7 +377,9 @@ def summarise(runs: list[dict]) -> dict[str, dict[str, dict[str, dict]]]:
 
     ``std`` is the sample standard deviation (ddof 1), 0 for a single seed; both are over the
     defined values (a metric ``None`` in every run has mean and std ``None``). Besides the
-    :data:`METRICS`, ``per_regime`` gives ``{regime: mean test accuracy}``.
+    metrics of :func:`metrics_of`, ``per_regime`` gives ``{regime: mean test accuracy}``,
+    ``recall_per_class`` ``{class: mean test recall}`` and, on a multi-fault dataset,
+    ``severity_spearman_per_type`` ``{type: mean rho}`` (``None`` where no seed defines it).
 
     Examples
     --------
@@ -365,6 +389,7 @@ def summarise(runs: list[dict]) -> dict[str, dict[str, dict[str, dict]]]:
     0.85
     """
     summary: dict = {}
+    metrics = metrics_of(runs)
     for run in runs:
         models = summary.setdefault(run["split_set"], {})
         models.setdefault(run["model"], []).append(run)
@@ -372,14 +397,27 @@ def summarise(runs: list[dict]) -> dict[str, dict[str, dict[str, dict]]]:
         for model, group in models.items():
             models[model] = {}
             group = sorted(group, key=lambda g: g["seed"])
-            for metric in METRICS:
+            for metric in metrics:
                 values = [g.get(metric) for g in group]
                 models[model][metric] = _spread(values)
             regimes = sorted({r for g in group for r in g.get("per_regime", {})})
             models[model]["per_regime"] = {
                 r: round(float(np.mean([g["per_regime"][r] for g in group])), 6) for r in regimes
             }
+            for key in ("recall_per_class", "severity_spearman_per_type"):
+                if any(key in g for g in group):
+                    models[model][key] = _mean_per_key([g.get(key, {}) for g in group])
     return summary
+
+
+def _mean_per_key(dicts: list[dict]) -> dict[str, float | None]:
+    """``{key: mean of its defined values}`` over ``dicts``, in first-seen key order."""
+    keys = dict.fromkeys(k for d in dicts for k in d)
+    means = {}
+    for key in keys:
+        values = [d[key] for d in dicts if d.get(key) is not None]
+        means[key] = round(float(np.mean(values)), 6) if values else None
+    return means
 
 
 def _spread(values: list[float | None]) -> dict[str, object]:
@@ -415,7 +453,7 @@ def results_document(
         "content_hash": content_hash,
         "split_sets": list(split_sets),
         "seeds": list(budget.seeds),
-        "metrics": list(METRICS),
+        "metrics": list(metrics_of(ordered)),
         "budget": asdict(budget) | {"seeds": list(budget.seeds)},
         "models": models,
         "runs": ordered,

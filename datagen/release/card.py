@@ -29,6 +29,17 @@ from datagen.dataset.scenario import CHANNEL_UNITS
 from datagen.dataset.splits import SplitSet
 from datagen.release.baselines import MODELS
 from datagen.release.card_limits import contact_losses, span, uses_and_limits
+from datagen.release.fault_card import (
+    FAULT_METRIC_NAMES,
+    fault_column_docs,
+    fault_labels,
+    fault_making,
+    fault_scores_text,
+    is_fault_config,
+    is_fault_results,
+    recall_table,
+    severity_table,
+)
 
 METRIC_NAMES = {
     "accuracy": "accuracy",
@@ -36,6 +47,7 @@ METRIC_NAMES = {
     "macro_f1": "macro-F1",
     "healthy_auroc": "AUROC healthy/cracked",
     "severity_spearman": "Spearman severity",
+    "fault_type_accuracy": "fault-type accuracy",
 }
 
 INPUT_WORDS = {
@@ -250,7 +262,7 @@ def write_release_card(
         _regimes(config),
         _columns(config),
         _split_section(config, split_sets),
-        _results_section(results),
+        _results_section(results, list(config.class_names)),
         uses_and_limits(config, contact_losses(root), rows),
         _versions(config, plan.config_hash, version, content_hash),
         _regenerate(),
@@ -323,12 +335,15 @@ def _making(config: Config) -> str:
         "* **Scatter between specimens**: Young's modulus, bearing stiffness and damping, mesh "
         "damping, friction and the transfer path are drawn per specimen (ranges in "
         "`config.toml`, `[specimen]`).\n"
-        f"* **Manufacturing errors**: {_grades(config)}\n\n"
-        f"References\n\n{refs}"
+        f"* **Manufacturing errors**: {_grades(config)}\n"
+        + (f"{fault_making(config)}\n" if is_fault_config(config) else "")
+        + f"\nReferences\n\n{refs}"
     )
 
 
 def _labels(config: Config) -> str:
+    if is_fault_config(config):
+        return "## Labels\n\n" + "\n".join(class_table(config)) + "\n\n" + fault_labels(config)
     return (
         "## Labels\n\n" + "\n".join(class_table(config)) + "\n\n"
         "The label is the severity class of the specimen's crack: its depth band, in increasing "
@@ -383,6 +398,9 @@ def _columns(config: Config) -> str:
     if config.growth.enabled:
         at = [d[0] for d in docs].index("crack_angle_rad") + 1
         docs[at:at] = GROWTH_COLUMN_DOCS
+    if is_fault_config(config):
+        at = [d[0] for d in docs].index("label_name") + 1
+        docs[at:at] = fault_column_docs(config)
     for name, dtype, unit, doc in docs:
         if name == "regime" and not config.regimes:
             continue
@@ -441,7 +459,7 @@ def _split_section(config: Config, split_sets: dict[str, SplitSet]) -> str:
     return "\n".join(lines)
 
 
-def _results_section(results: dict | None) -> str:
+def _results_section(results: dict | None, class_names: list[str]) -> str:
     if results is None:
         return (
             "## Baseline results\n\nThis is a data-only release (`--skip-baselines`); "
@@ -473,12 +491,13 @@ def _results_section(results: dict | None) -> str:
         "seeds, background noise off; rebuilt by the release, config hash "
         f"`{(results.get('ceiling') or {}).get('config_hash', 'n/a')[:16]}`): what the "
         "pipeline reads with a perfect sensor, so what the noise costs and what the physics "
-        "itself hides. AUROC healthy/cracked ranks healthy against cracked records by the "
-        "predicted probability of a crack; Spearman severity correlates the predicted "
-        "severity (expected class index) with the true crack ratio.\n\n"
+        "itself hides. "
+        + _scores_text(results)
+        + "\n\n"
         + results_table(results)
         + "\n\n"
-        "Test accuracy per operating regime (mean over the seeds):\n\n"
+        + _fault_tables(results, class_names)
+        + "Test accuracy per operating regime (mean over the seeds):\n\n"
         + regime_table(results)
         + "\n\n"
         f"Wall time on {results['environment']['cpus']} CPU cores: build "
@@ -493,11 +512,41 @@ def _results_section(results: dict | None) -> str:
     )
 
 
+def _scores_text(results: dict) -> str:
+    """What the detection and severity scores of the results table mean."""
+    if is_fault_results(results):
+        return fault_scores_text(results)
+    return (
+        "AUROC healthy/cracked ranks healthy against cracked records by the predicted "
+        "probability of a crack; Spearman severity correlates the predicted severity (expected "
+        "class index) with the true crack ratio."
+    )
+
+
+def _fault_tables(results: dict, class_names: list[str]) -> str:
+    """The per-class recall and within-type severity tables of a multi-fault release."""
+    if not is_fault_results(results):
+        return ""
+    return (
+        "Test recall per class (mean over the seeds; each cell indicators / CNN / noise-free "
+        "ceiling):\n\n" + recall_table(results, class_names) + "\n\n"
+        "Spearman correlation of the predicted with the true severity within each fault type "
+        "(mean over the seeds; same cells):\n\n" + severity_table(results) + "\n\n"
+    )
+
+
+def metric_label(metric: str, results: dict) -> str:
+    """The column label of ``metric`` in the results table of ``results``."""
+    if is_fault_results(results) and metric in FAULT_METRIC_NAMES:
+        return FAULT_METRIC_NAMES[metric]
+    return METRIC_NAMES[metric]
+
+
 def results_table(results: dict) -> str:
     """The Markdown table of a ``results.json`` document: split set x model, mean ± std."""
     metrics = results["metrics"]
     lines = [
-        "| split set | model | " + " | ".join(METRIC_NAMES[m] for m in metrics) + " |",
+        "| split set | model | " + " | ".join(metric_label(m, results) for m in metrics) + " |",
         "|---|---|" + "---|" * len(metrics),
     ]
     for split_set, model, scores in _summary_rows(results):

@@ -3,8 +3,9 @@ the twin does not model (:func:`datagen.release.card.write_release_card`)."""
 
 from __future__ import annotations
 
-from datagen.dataset.config import Config
+from datagen.dataset.config import Config, class_fault_kinds
 from datagen.dataset.reader import open_dataset
+from datagen.physics.bearing_defects import is_bearing_kind
 from datagen.physics.dynamics import GearboxParams
 
 
@@ -26,14 +27,26 @@ def contact_losses(root) -> int:
 
 
 def fault_limits(config: Config) -> str:
-    """The limits line of the faults the release's classes hold."""
-    kinds = sorted({c.fault for c in config.classes if c.fault not in (None, "crack")})
-    if kinds:
-        return (
-            f"* Tooth faults ({', '.join(kinds)}) on pinion tooth 0 (wear: every tooth) as flank "
+    """The limits lines of the faults the release's classes hold."""
+    kinds = {k for c in config.classes for k in class_fault_kinds(c)} - {"crack"}
+    tooth = sorted(k for k in kinds if not is_bearing_kind(k))
+    bearing = sorted(k for k in kinds if is_bearing_kind(k))
+    lines = ""
+    if tooth:
+        lines += (
+            f"* Tooth faults ({', '.join(tooth)}) on pinion tooth 0 (wear: every tooth) as flank "
             "geometry in a 2-D potential-energy model (no twist across the face; the faults "
-            "page's FE check bounds it); no bearing fault.\n"
+            "page's FE check bounds it)" + (".\n" if bearing else "; no bearing fault.\n")
         )
+    if bearing:
+        lines += (
+            f"* Bearing defects ({', '.join(bearing)}) act along the line of action only, on "
+            "bearings that are linear springs (no Hertzian ball contacts, no varying "
+            "compliance); above about 0.1 mm of width a pulse's height is the Stribeck ball "
+            "load, so a wider defect lengthens the pulse rather than raising it.\n"
+        )
+    if lines:
+        return lines
     return (
         "* One fault type (a straight root crack through the whole face of one pinion tooth, "
         "up to the Tian/Wu horizontal limit line); no other tooth or bearing fault.\n"

@@ -14,6 +14,8 @@ ROOT = Path(__file__).resolve().parents[2]
 MINI = ROOT / "configs" / "benchmark-v1-mini.toml"
 V1 = ROOT / "configs" / "benchmark-v1.toml"
 V2 = ROOT / "configs" / "benchmark-v2.toml"
+FAULTS = ROOT / "configs" / "benchmark-faults-v1.toml"
+FAULTS_MINI = ROOT / "configs" / "benchmark-faults-mini.toml"
 
 
 @pytest.fixture(scope="session")
@@ -47,4 +49,17 @@ def released(tmp_path_factory) -> Path:
         )
         == 0
     )
+    return out
+
+
+@pytest.fixture(scope="session")
+def fault_released(tmp_path_factory) -> Path:
+    """``datagen release configs/benchmark-faults-mini.toml`` with one seed and one CNN epoch;
+    read-only."""
+    from datagen.cli import main
+
+    out = tmp_path_factory.mktemp("release") / "faults-mini"
+    argv = ["release", str(FAULTS_MINI), "--out", str(out), "--version", "1.0.0"]
+    argv += ["--epochs", "1", "--seeds", "41", "--jobs", "2", "--quiet"]
+    assert main(argv) == 0
     return out

@@ -252,6 +252,8 @@ def test_release_configs_pin_the_step_that_meets_the_line_bar():
         "benchmark-small",
         "prognostics-v1",
         "prognostics-mini",
+        "benchmark-faults-v1",
+        "benchmark-faults-mini",
     ):
         text = (root / f"{name}.toml").read_text()
         assert "max_step_s = 2.5e-5" in text, name  # pinned, not left to the default

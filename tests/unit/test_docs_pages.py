@@ -56,7 +56,11 @@ def test_check_names_each_stale_page_and_docs_rewrites_it(checkout, capsys):
     assert docs_pages.COMMANDS_PAGE not in out
     assert main(["docs", "--root", str(checkout)]) == 0
     assert docs_pages.stale_pages(checkout, build_parser()) == []
-    assert "| `iid` | 0.500 ± 0.100 |" in (checkout / docs_pages.README).read_text()
+    # the multi-fault release's two columns come first (releases by name), then v1's
+    assert (
+        "| `iid` | 0.220 ± 0.014 | 0.280 ± 0.006 | 0.500 ± 0.100 |"
+        in (checkout / docs_pages.README).read_text()
+    )
 
 
 def schema_keys(schema: dict) -> list[str]:
@@ -137,6 +141,7 @@ def test_the_key_check_sees_a_missing_row():
 def test_release_files_hold_whole_tables():
     documents = docs_pages.releases(ROOT)
     assert {(d["release"], d["version"]) for d in documents} == {
+        ("benchmark-faults-v1", "1.0.0"),
         ("benchmark-v1", "1.3.0"),
         ("benchmark-v2", "2.2.0"),
         ("prognostics-v1", "1.1.0"),
@@ -155,6 +160,9 @@ def test_release_files_hold_whole_tables():
         "0.794 ± 0.011 | 0.956 ± 0.003 | 0.969 ± 0.002 |"
     ) in results
     assert "| health_indicator | 60,017 | 0.206 | 3,333 | 0.204 | 0.399 |" in results
+    # a multi-fault release adds its per-class recall and within-type severity tables
+    assert "| healthy | 0.01 / 0.01 / 0.02 |" in results
+    assert "| missing_tooth | 0.95 / 0.88 / 0.95 |" in results
 
 
 def test_api_reference_covers_every_public_module():
@@ -279,9 +287,9 @@ def test_add_release_writes_its_file_and_the_readme_shows_the_newest(checkout, t
     )
     assert (checkout / docs_pages.RELEASES_FOLDER / "benchmark-v1-9.0.0.json").is_file()
     readme = (checkout / docs_pages.README).read_text()
-    assert "| split set | v1 9.0.0 CNN ensemble | v1 9.0.0 indicators | v2 2.2.0" in readme
-    assert "| `iid` | 0.800 ± 0.010 | 0.650 ± 0.010 | 0.442 ± 0.013 |" in readme
-    assert "| `cross_snr` | n/a | n/a | 0.346 ± 0.022 |" in readme  # a split set 9.0.0 lacks
+    assert "1.0.0 indicators | v1 9.0.0 CNN ensemble | v1 9.0.0 indicators | v2 2.2.0" in readme
+    assert "| 0.280 ± 0.006 | 0.800 ± 0.010 | 0.650 ± 0.010 | 0.442 ± 0.013 |" in readme
+    assert "| 0.253 ± 0.000 | n/a | n/a | 0.346 ± 0.022 |" in readme  # a split set 9.0.0 lacks
     assert "v1 1.3.0" not in readme
     assert "## benchmark-v1 9.0.0" in (checkout / docs_pages.RESULTS_PAGE).read_text()
     assert docs_pages.stale_pages(checkout, build_parser()) == []
