@@ -35,6 +35,9 @@ metrics). :func:`results_document` collects the test scores into the
 ``timing_s``
     ``build`` (this call's build), ``indicators``, ``cnn`` and ``forest`` (summed over runs),
     ``ceiling`` (twin build and fits), ``baselines`` (wall time of the whole baseline stage).
+``build``
+    ``records_simulated`` and ``shards_kept`` by this call's build (added by
+    :func:`datagen.release.pipeline.release`: a resumed build's time leaves out the kept shards).
 """
 
 from __future__ import annotations

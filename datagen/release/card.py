@@ -34,11 +34,11 @@ from datagen.release.fault_card import (
     fault_column_docs,
     fault_labels,
     fault_making,
-    fault_scores_text,
+    fault_tables,
     is_fault_config,
     is_fault_results,
-    recall_table,
-    severity_table,
+    kept_shards_words,
+    scores_text,
 )
 
 METRIC_NAMES = {
@@ -492,16 +492,16 @@ def _results_section(results: dict | None, class_names: list[str]) -> str:
         f"`{(results.get('ceiling') or {}).get('config_hash', 'n/a')[:16]}`): what the "
         "pipeline reads with a perfect sensor, so what the noise costs and what the physics "
         "itself hides. "
-        + _scores_text(results)
+        + scores_text(results)
         + "\n\n"
         + results_table(results)
         + "\n\n"
-        + _fault_tables(results, class_names)
+        + fault_tables(results, class_names)
         + "Test accuracy per operating regime (mean over the seeds):\n\n"
         + regime_table(results)
         + "\n\n"
         f"Wall time on {results['environment']['cpus']} CPU cores: build "
-        f"{timing['build']:.0f} s, baselines {timing['baselines']:.0f} s in "
+        f"{timing['build']:.0f} s{kept_shards_words(results)}, baselines {timing['baselines']:.0f} s in "
         f"{results['environment']['jobs']} worker processes (indicators "
         f"{timing['indicators']:.0f} s; summed over the runs, CNN {timing['cnn']:.0f} s and "
         f"indicators with majority {timing['forest']:.0f} s; noise-free twin and ceiling "
@@ -509,29 +509,6 @@ def _results_section(results: dict | None, class_names: list[str]) -> str:
         "`baselines/<split set>/` (`cnn-seed41/` and `cnn_frequency-seed41/`: weights, "
         "normalisation, history, metrics; `cnn_ensemble-seed41/`: its metrics and members; "
         "`forest-seed41/`: the indicator model's and the majority class's metrics)."
-    )
-
-
-def _scores_text(results: dict) -> str:
-    """What the detection and severity scores of the results table mean."""
-    if is_fault_results(results):
-        return fault_scores_text(results)
-    return (
-        "AUROC healthy/cracked ranks healthy against cracked records by the predicted "
-        "probability of a crack; Spearman severity correlates the predicted severity (expected "
-        "class index) with the true crack ratio."
-    )
-
-
-def _fault_tables(results: dict, class_names: list[str]) -> str:
-    """The per-class recall and within-type severity tables of a multi-fault release."""
-    if not is_fault_results(results):
-        return ""
-    return (
-        "Test recall per class (mean over the seeds; each cell indicators / CNN / noise-free "
-        "ceiling):\n\n" + recall_table(results, class_names) + "\n\n"
-        "Spearman correlation of the predicted with the true severity within each fault type "
-        "(mean over the seeds; same cells):\n\n" + severity_table(results) + "\n\n"
     )
 
 

@@ -1,5 +1,6 @@
 """What the card of a multi-fault release says beyond a crack release's: labels, how the faults
-are made, their columns, and the tables of per-class recall and within-type severity.
+are made, their columns, and the tables of per-class recall and within-type severity; and the
+results-section phrases that differ by release kind (the scores' meaning, a resumed build).
 
 A release is multi-fault when a class of its config has a fault other than the root crack
 (:func:`is_fault_config`); its runs then carry the scores of :mod:`ml.fault_scores`.
@@ -18,9 +19,12 @@ __all__ = [
     "fault_labels",
     "fault_making",
     "fault_scores_text",
+    "fault_tables",
     "is_fault_config",
     "is_fault_results",
+    "kept_shards_words",
     "recall_table",
+    "scores_text",
     "severity_table",
 ]
 
@@ -207,3 +211,37 @@ def cell_table(head: str, split_sets: list[str], rows: list[dict]) -> str:
         ]
         lines.append(f"| {row['name']} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
+
+
+def kept_shards_words(results: dict) -> str:
+    """How much of the data the release's build kept from an earlier build ("" if none)."""
+    build = results.get("build") or {}
+    if not build.get("shards_kept"):
+        return ""
+    return (
+        f" ({build['records_simulated']} records simulated; {build['shards_kept']} shards "
+        "kept from an earlier build of this config, whose time is not counted)"
+    )
+
+
+def scores_text(results: dict) -> str:
+    """What the detection and severity scores of the results table mean."""
+    if is_fault_results(results):
+        return fault_scores_text(results)
+    return (
+        "AUROC healthy/cracked ranks healthy against cracked records by the predicted "
+        "probability of a crack; Spearman severity correlates the predicted severity (expected "
+        "class index) with the true crack ratio."
+    )
+
+
+def fault_tables(results: dict, class_names: list[str]) -> str:
+    """The per-class recall and within-type severity tables of a multi-fault release."""
+    if not is_fault_results(results):
+        return ""
+    return (
+        "Test recall per class (mean over the seeds; each cell indicators / CNN / noise-free "
+        "ceiling):\n\n" + recall_table(results, class_names) + "\n\n"
+        "Spearman correlation of the predicted with the true severity within each fault type "
+        "(mean over the seeds; same cells):\n\n" + severity_table(results) + "\n\n"
+    )

@@ -201,6 +201,8 @@ def release(
             log=log,
         )
         baselines_s = results["timing_s"]["baselines"]
+        # the build time is this call's: say how much of the data it simulated
+        results["build"] = {"records_simulated": report.samples_built, "shards_kept": report.kept}
         text = json.dumps(results, indent=2, sort_keys=True, allow_nan=False)
         atomic_write_text(root / RESULTS_NAME, text + "\n")
     listed = _write_release_manifest(root, manifest, version=version, content_hash=data_hash)

@@ -45,6 +45,19 @@ def test_every_run_scores_fault_types_and_severity_within_each_type(fault_releas
     )
 
 
+def test_results_say_how_much_of_the_data_the_release_simulated(fault_released):
+    from datagen.release.fault_card import kept_shards_words
+
+    results = _results(fault_released)
+    assert results["build"] == {"records_simulated": 56, "shards_kept": 0}
+    assert kept_shards_words(results) == ""
+    resumed = {**results, "build": {"records_simulated": 0, "shards_kept": 28}}
+    assert kept_shards_words(resumed) == (
+        " (0 records simulated; 28 shards kept from an earlier build of this config, whose "
+        "time is not counted)"
+    )
+
+
 def test_the_majority_class_scores_the_share_of_its_fault_type(fault_released):
     meta = open_dataset(fault_released).metadata
     test = meta[meta["specimen_id"].isin(read_split_set(fault_released, "iid").specimens["test"])]
