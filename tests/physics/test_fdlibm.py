@@ -303,7 +303,7 @@ def _unary(name: str, s: _Stream, n: int) -> np.ndarray:
                 s.logmag(n // 2, -1074, 1024, signed=False),
                 s.uniform(n // 4, 0.0, 4.0),
                 1.0 + s.logmag(n // 8, -53, -1),
-                s.neighbours(10.0 ** np.arange(-300, 301, 7), 1),
+                s.neighbours(_POWERS_OF_TEN, 1),
                 s.bits(n // 16),
             ]
         )
@@ -414,6 +414,11 @@ def _binary(name: str, s: _Stream, n: int) -> tuple[np.ndarray, np.ndarray]:
     else:
         raise ValueError(name)
     return np.concatenate([a, sa.ravel()]), np.concatenate([b, sb.ravel()])
+
+
+_POWERS_OF_TEN = np.array([float(f"1e{k}") for k in range(-300, 301, 7)])
+"""10^k, correctly rounded (Python's decimal parsing): numpy's ``10.0 ** k`` is the CPU's pow,
+whose AVX-512 kernel is 1 ulp off at five of these points, so the inputs changed by machine."""
 
 
 def reference_inputs() -> dict[str, tuple[np.ndarray, ...]]:
