@@ -23,7 +23,7 @@ import secrets
 import warnings
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import ClassVar
+from typing import ClassVar, Protocol
 
 import numpy as np
 import pandas as pd
@@ -34,7 +34,7 @@ from datagen.dataset.hashing import content_hash
 from datagen.dataset.reader import Dataset, open_dataset
 from datagen.dataset.shards import read_shard
 from datagen.dataset.splits import specimen_list_sha256
-from datagen.errors import ParameterError, require_range
+from datagen.errors import ParameterError, require_int, require_range
 from ml.model import MIN_FRAMES
 
 __all__ = [
@@ -49,6 +49,7 @@ __all__ = [
     "open_data",
     "split_assignment",
     "split_rows",
+    "write_cache",
 ]
 
 SPLITS = ("train", "validation", "test")
@@ -58,6 +59,14 @@ SPEED_CHANNEL = "speed_hz"
 _NAME = re.compile(r"[A-Za-z0-9_]+")
 _STD_FLOOR = 1e-6  # a bin that is constant over the training split is centred, not blown up
 _BATCH_ROWS = 256
+
+
+class Perturbation(Protocol):
+    """Changes a batch of records (channel name to ``(rows, n)`` array) of the given sample ids."""
+
+    def __call__(
+        self, signals: dict[str, np.ndarray], sample_ids: np.ndarray
+    ) -> dict[str, np.ndarray]: ...
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -235,6 +244,10 @@ class SpectrogramDataset(torch.utils.data.Dataset):
         Frames per model input; None for the whole record.
     circular : bool
         The frames wrap around one revolution (a circular shift of a row is a row too).
+    variants : sequence of ndarray, optional
+        Other versions of the same rows, each shaped as ``inputs`` (noisy copies,
+        :mod:`ml.augment`); ``versions`` then stacks ``inputs`` and them, ``(1 + len(variants),
+        n, n_freq_bins, n_frames)``, and training draws one version per row and step.
     """
 
     def __init__(
@@ -244,8 +257,12 @@ class SpectrogramDataset(torch.utils.data.Dataset):
         metadata: pd.DataFrame,
         input_frames: int | None = None,
         circular: bool = False,
+        variants: tuple[np.ndarray, ...] = (),
     ) -> None:
         self.inputs = torch.from_numpy(np.ascontiguousarray(inputs, dtype=np.float32))
+        self.versions = (
+            torch.from_numpy(np.stack([inputs, *variants]).astype(np.float32)) if variants else None
+        )
         self.labels = torch.from_numpy(np.array(labels, dtype=np.int64))
         self.metadata = metadata.reset_index(drop=True)
         self.n_frames = torch.from_numpy((~np.isnan(inputs[:, 0, :])).sum(axis=1).astype(np.int64))
@@ -289,17 +306,26 @@ class SpectrogramSet:
         """Scalar columns of the rows of ``split``, ordered by ``sample_id``."""
         return self.dataset.metadata.iloc[self._rows(split)].reset_index(drop=True)
 
-    def log_spectrograms(self, split: str) -> np.ndarray:
-        """Un-normalised log spectrograms ``(n, n_freq_bins, n_frames)`` of ``split`` (a copy)."""
+    def log_spectrograms(self, split: str, values: np.ndarray | None = None) -> np.ndarray:
+        """Un-normalised log spectrograms ``(n, n_freq_bins, n_frames)`` of ``split`` (a copy);
+        from ``values`` (one per row in ``sample_id`` order, as ``self.values``) when given."""
         ids = self.dataset.metadata["sample_id"].to_numpy()
-        return self.values[np.searchsorted(np.sort(ids), ids[self._rows(split)])]
+        source = self.values if values is None else values
+        return source[np.searchsorted(np.sort(ids), ids[self._rows(split)])]
 
     def fit_normalization(self) -> Normalization:
         """Per-bin statistics of the ``train`` split, and of no other."""
         return Normalization.fit(self.log_spectrograms("train"))
 
-    def torch_dataset(self, split: str, normalization: Normalization) -> SpectrogramDataset:
-        """The rows of ``split`` normalised with ``normalization``, as a torch ``Dataset``."""
+    def torch_dataset(
+        self,
+        split: str,
+        normalization: Normalization,
+        variants: tuple[np.ndarray, ...] = (),
+    ) -> SpectrogramDataset:
+        """The rows of ``split`` normalised with ``normalization``, as a torch ``Dataset``;
+        ``variants`` (arrays shaped as ``values``, such as :func:`ml.augment.noisy_copies`)
+        become its other versions of each row."""
         metadata = self.metadata(split)
         return SpectrogramDataset(
             normalization(self.log_spectrograms(split)),
@@ -307,6 +333,7 @@ class SpectrogramSet:
             metadata,
             input_frames=self.transform.input_frames,
             circular=self.transform.circular,
+            variants=tuple(normalization(self.log_spectrograms(split, v)) for v in variants),
         )
 
     def _rows(self, split: str) -> np.ndarray:
@@ -400,6 +427,7 @@ def open_data(
     cache_dir: str | os.PathLike,
     split_set: str | None = None,
     expected_hash: str | None = None,
+    jobs: int = 1,
 ) -> SpectrogramSet:
     """Open a built dataset as spectrograms, computing them once into ``cache_dir``.
 
@@ -416,6 +444,8 @@ def open_data(
     expected_hash : str, optional
         The dataset hash a run was trained on; another dataset is refused before anything is
         written.
+    jobs : int
+        Worker processes that compute a missing cache entry (:func:`write_cache`).
     """
     root = Path(root)
     if not (root / "manifest.json").is_file():
@@ -435,7 +465,7 @@ def open_data(
     folder = Path(cache_dir) / transform.cache_key(data_hash)
     cache_hit = (folder / "info.json").is_file()
     if not cache_hit:
-        _write_cache(dataset, transform, folder, data_hash)
+        write_cache(dataset, transform, folder, data_hash, jobs=jobs)
     return SpectrogramSet(
         dataset=dataset,
         dataset_hash=data_hash,
@@ -446,29 +476,46 @@ def open_data(
     )
 
 
-def _write_cache(dataset: Dataset, transform, folder: Path, data_hash: str) -> None:
+def write_cache(
+    dataset: Dataset,
+    transform,
+    folder: Path,
+    data_hash: str,
+    *,
+    perturb: Perturbation | None = None,
+    info: dict[str, object] | None = None,
+    jobs: int = 1,
+) -> None:
     """Compute every row's spectrogram into ``folder/spectrograms.npy`` in ``sample_id`` order.
 
-    Rows with fewer frames than the longest are padded with NaN. The array goes to a temp file
-    that is renamed into place; ``info.json``, written last, marks the entry complete.
+    ``perturb``, when given, changes each batch of records before the transform (it receives
+    the batch's signals and ``sample_id`` values; :mod:`ml.augment` adds noise there), and
+    ``info`` is added to the entry's ``info.json``. With ``jobs`` > 1 the shards are
+    transformed in that many worker processes (joblib loky); every record's input is its own,
+    so the array is the same for any ``jobs``. Rows with fewer frames than the longest are
+    padded with NaN. The array goes to a temp file that is renamed into place; ``info.json``,
+    written last, marks the entry complete.
     """
+    require_int("jobs", jobs, 1)
     fs_hz = float(dataset.file_metadata["fs_hz"])
     ids = dataset.metadata["sample_id"].to_numpy()
     position = np.searchsorted(np.sort(ids), ids)
     tmp = folder / f".spectrograms.npy.{secrets.token_hex(4)}.tmp"
-    parts, n_samples = [], None
-    for entry in dataset.manifest.shards:
-        signals = read_shard(dataset.root / entry.path, channels=transform.channels).signals
-        length = signals[transform.channels[0]].shape[1]
-        n_samples = length if n_samples is None else n_samples
-        if length != n_samples:
+    paths = [dataset.root / entry.path for entry in dataset.manifest.shards]
+    if jobs > 1:
+        from joblib import Parallel, delayed, parallel_config
+
+        with parallel_config(backend="loky", n_jobs=jobs, inner_max_num_threads=1):
+            shards = Parallel()(delayed(_shard_inputs)(p, transform, fs_hz, perturb) for p in paths)
+    else:
+        shards = [_shard_inputs(path, transform, fs_hz, perturb) for path in paths]
+    for path, (length, _) in zip(paths, shards):
+        if length != shards[0][0]:
             raise ValueError(
-                f"{entry.path}: {transform.channels[0]} has {length} "
-                f"samples per row, the first shard {n_samples}"
+                f"{path.relative_to(dataset.root)}: {transform.channels[0]} has {length} "
+                f"samples per row, the first shard {shards[0][0]}"
             )
-        for first in range(0, len(signals[transform.channels[0]]), _BATCH_ROWS):
-            batch = {name: values[first : first + _BATCH_ROWS] for name, values in signals.items()}
-            parts.append(transform.compute(batch, fs_hz))
+    parts = [part for _, shard_parts in shards for part in shard_parts]
     shape = (len(ids), parts[0].shape[1], max(part.shape[2] for part in parts))
     folder.mkdir(parents=True, exist_ok=True)
     try:
@@ -489,8 +536,24 @@ def _write_cache(dataset: Dataset, transform, folder: Path, data_hash: str) -> N
         "input": transform.input,
         "transform": transform.to_dict(),
         "fs_hz": fs_hz,
+        **(info or {}),
     }
     atomic_write_text(folder / "info.json", json.dumps(info, indent=2, sort_keys=True) + "\n")
+
+
+def _shard_inputs(
+    path: Path, transform, fs_hz: float, perturb: Perturbation | None
+) -> tuple[int, list[np.ndarray]]:
+    """One shard's record length and the inputs of its rows, in batches of ``_BATCH_ROWS``."""
+    shard = read_shard(path, channels=transform.channels)
+    signals, sample_ids = shard.signals, shard.columns["sample_id"].to_numpy()
+    parts = []
+    for first in range(0, len(sample_ids), _BATCH_ROWS):
+        batch = {name: values[first : first + _BATCH_ROWS] for name, values in signals.items()}
+        if perturb is not None:
+            batch = perturb(batch, sample_ids[first : first + _BATCH_ROWS])
+        parts.append(transform.compute(batch, fs_hz))
+    return signals[transform.channels[0]].shape[1], parts
 
 
 def _readonly_tensor(array: np.ndarray) -> torch.Tensor:

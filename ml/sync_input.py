@@ -85,10 +85,12 @@ class SynchronousSpectrogramTransform(AngleGridInput):
     bins of 4 orders; 1/8 and 1/2 revolution read worse), a hop of 1/32 revolution (32 frames,
     0.6 teeth of 19), TSA and residual stacked (either alone reads far worse), the order axis
     to order 400 (101 bins: validation accuracy 0.785 and 0.799 at seeds 41 and 42, against
-    0.70 to order 200 and 0.761 to order 700). The frequency axis (to 0.4 fs, the acquisition
-    chain's passband, in 101 bins: 80 Hz at 20 kHz) reads less in-domain (0.69 at seed 41)
-    but holds where the speed leaves the training range, where the order axis does not; the
-    documentation's *Benchmarks* page (``docs/benchmarks.md``) gives the measurements.
+    0.70 to order 200 and 0.761 to order 700). The spectral axis is the frequency axis (to
+    0.4 fs, the acquisition chain's passband, in 101 bins: 80 Hz at 20 kHz): it reads less
+    in-domain than the order axis (0.69 against 0.785 at seed 41) but holds where the speed
+    leaves the training range, where the order axis does not (``cross_speed`` 0.569 against
+    0.309, release 1.3.0 of benchmark v1); the documentation's *Benchmarks* page
+    (``docs/benchmarks.md``) gives the measurements.
 
     Parameters
     ----------
@@ -138,7 +140,7 @@ class SynchronousSpectrogramTransform(AngleGridInput):
     max_order: float = 400.0
     mesh_order: int = 19
     parts: str = "both"
-    axis: str = "order"
+    axis: str = "frequency"
     max_frequency_hz: float | None = None
     frequency_bins: int = 101
     noise_floor: bool = False

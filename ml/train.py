@@ -39,6 +39,7 @@ from tqdm import tqdm
 import datagen
 from datagen.dataset.files import atomic_write_bytes, atomic_write_text
 from datagen.errors import ParameterError, require_int, require_range
+from ml.augment import NoiseAugmentation, noisy_copies
 from ml.data import SpectrogramDataset, open_data
 from ml.inputs import INPUTS, Transform, default_transform
 from ml.metrics import pyplot, save_png
@@ -106,6 +107,16 @@ class Hyperparameters:
         (``transform.circular``, the synchronous input) by a random whole number of frames:
         the cracked tooth may sit at any angle of the shaft. Other inputs take a random crop
         instead, and evaluation reads every input unshifted.
+    noise_copies : int
+        Noisy copies of every training record (>= 0; :mod:`ml.augment`): each step reads a
+        row as the record or one of its copies, drawn uniformly. Validation and evaluation
+        read the records alone. The default, 2 copies at 0-25 dB, was chosen on benchmark v1's
+        validation splits (seed 42) over 5-30 dB and over 4 copies; trained on v1's clean
+        regimes, the CNN reads its noisy ones at 0.66 (``cross_snr`` test, seed 42) against
+        0.47 without copies. The *Benchmarks* page of the documentation gives the measurements.
+    noise_snr_db : tuple of float
+        ``(low, high)``: the SNR of each copy's added white noise against the record, drawn
+        uniformly in dB.
 
     References
     ----------
@@ -122,10 +133,14 @@ class Hyperparameters:
     dropout: float = 0.2
     schedule: str = "onecycle"
     warmup: float = 0.3
-    circular_shift: bool = False
+    circular_shift: bool = True
     select_on: str = "accuracy"
+    noise_copies: int = 2
+    noise_snr_db: tuple[float, float] = (0.0, 25.0)
 
     def __post_init__(self) -> None:
+        require_int("noise_copies", self.noise_copies, 0)
+        object.__setattr__(self, "noise_snr_db", self.noise_augmentation(copies=1).snr_db)
         if self.select_on not in SELECTIONS:
             raise ParameterError("select_on", self.select_on, f"one of {list(SELECTIONS)}")
         if self.schedule not in SCHEDULES:
@@ -138,6 +153,12 @@ class Hyperparameters:
         require_range("learning_rate", self.learning_rate, 0.0, low_open=True)
         require_range("weight_decay", self.weight_decay, 0.0)
         require_range("dropout", self.dropout, 0.0, 1.0, high_open=True)
+
+    def noise_augmentation(self, copies: int | None = None) -> NoiseAugmentation | None:
+        """The :class:`ml.augment.NoiseAugmentation` of ``noise_copies`` (or ``copies``);
+        None for none."""
+        copies = self.noise_copies if copies is None else copies
+        return NoiseAugmentation(copies=copies, snr_db=self.noise_snr_db) if copies else None
 
 
 def train(
@@ -153,6 +174,7 @@ def train(
     overwrite: bool = False,
     progress: bool = True,
     cache_dir: str | os.PathLike | None = None,
+    jobs: int = 1,
 ) -> dict[str, object]:
     """Train a run into folder ``out`` and return its ``run.json`` document.
 
@@ -184,6 +206,9 @@ def train(
         Show a progress bar over epochs (loss and validation accuracy) on stderr.
     cache_dir : path-like, optional
         Spectrogram cache folder (default ``out/cache``); runs on one dataset may share one.
+    jobs : int
+        Worker processes that compute missing cache entries (the inputs and their noisy
+        copies); the run does not depend on it.
     """
     out = Path(out)
     transform = default_transform() if transform is None else transform
@@ -197,16 +222,20 @@ def train(
     init_seed, order_seed, dropout_seed, crop_seed = (
         int(s) for s in np.random.SeedSequence(seed).generate_state(4)
     )
+    cache = out / "cache" if cache_dir is None else cache_dir
     with torch_settings(threads), torch.random.fork_rng(devices=_rng_devices(device)):
         torch.manual_seed(dropout_seed)
         spectrograms = open_data(
-            data,
-            transform=transform,
-            cache_dir=out / "cache" if cache_dir is None else cache_dir,
-            split_set=split_set,
+            data, transform=transform, cache_dir=cache, split_set=split_set, jobs=jobs
         )
         normalization = spectrograms.fit_normalization()
-        train_set = spectrograms.torch_dataset("train", normalization)
+        augmentation = hyperparameters.noise_augmentation()
+        copies = (
+            ()
+            if augmentation is None
+            else noisy_copies(spectrograms, augmentation, cache, jobs=jobs)
+        )
+        train_set = spectrograms.torch_dataset("train", normalization, variants=copies)
         validation_set = spectrograms.torch_dataset("validation", normalization)
         class_names = spectrograms.class_names
         model = SeverityCNN(
@@ -314,19 +343,26 @@ def random_crops(
     With ``input_frames`` None the whole rows, and with ``shift`` on a dataset whose frames
     wrap (``dataset.circular``) each turned by a uniform random whole number of frames. The
     start is uniform over the frames where a whole crop fits in the row's valid frames (a
-    random start revolution, in steps of the hop).
+    random start revolution, in steps of the hop). A dataset with ``versions`` (noisy copies)
+    first gives each row a uniformly drawn version of itself.
     """
+    if dataset.versions is None:
+        inputs = dataset.inputs[rows]
+    else:
+        drawn = (torch.rand(len(rows), generator=generator) * len(dataset.versions)).long()
+        inputs = dataset.versions[drawn, rows]
+    batch = torch.arange(len(rows))[:, None]
     if dataset.input_frames is None:
         if not (shift and dataset.circular):
-            return dataset.inputs[rows]
+            return inputs
         n_frames = dataset.inputs.shape[2]
         turns = (torch.rand(len(rows), generator=generator) * n_frames).long()
         frames = (turns[:, None] + torch.arange(n_frames)) % n_frames
-        return dataset.inputs[rows[:, None], :, frames].transpose(1, 2)
+        return inputs[batch, :, frames].transpose(1, 2)
     span = dataset.n_frames[rows] - dataset.input_frames + 1
     starts = (torch.rand(len(rows), generator=generator) * span).long()
     frames = starts[:, None] + torch.arange(dataset.input_frames)
-    return dataset.inputs[rows[:, None], :, frames].transpose(1, 2)
+    return inputs[batch, :, frames].transpose(1, 2)
 
 
 @contextlib.contextmanager

@@ -9,6 +9,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from datagen.cli.options import default_jobs, positive_int
+
 
 def _train(args: argparse.Namespace) -> int:
     from ml.data import SpectrogramTransform
@@ -54,6 +56,8 @@ def _train(args: argparse.Namespace) -> int:
         schedule=args.schedule,
         circular_shift=args.circular_shift,
         select_on=args.select_on,
+        noise_copies=args.noise_copies,
+        noise_snr_db=tuple(args.noise_snr_db),
     )
     run = train(
         args.data,
@@ -65,6 +69,8 @@ def _train(args: argparse.Namespace) -> int:
         device=args.device,
         threads=args.threads,
         overwrite=args.overwrite,
+        jobs=args.jobs,
+        cache_dir=args.cache_dir,
     )
     print(
         f"wrote {args.out}: best epoch {run['best_epoch']} of {run['epochs_run']}, "
@@ -79,7 +85,12 @@ def _evaluate(args: argparse.Namespace) -> int:
     from ml.evaluate import evaluate
     from ml.metrics import format_table
 
-    options = {"split": args.split, "device": args.device, "threads": args.threads}
+    options = {
+        "split": args.split,
+        "device": args.device,
+        "threads": args.threads,
+        "cache_dir": args.cache_dir,
+    }
     if len(args.run) == 1:
         if args.out is not None:
             raise ParameterError(
@@ -158,6 +169,15 @@ def _add_device(p) -> None:
     """--device and --threads, shared by train and evaluate."""
     p.add_argument("--device", choices=["cpu", "cuda"], default="cpu")
     p.add_argument("--threads", type=int, default=1, help="torch CPU threads")
+
+
+def _add_cache_dir(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--cache-dir",
+        type=Path,
+        default=None,
+        help="input cache, which runs on one dataset may share (default: RUN/cache)",
+    )
 
 
 def add_ml_commands(sub) -> None:
@@ -245,7 +265,7 @@ def add_ml_commands(sub) -> None:
     g.add_argument(
         "--axis",
         choices=["order", "frequency", "both"],
-        default="order",
+        default="frequency",
         help="spectral axis: Hz (order bins mapped with the record's mean shaft "
         "speed, so the structure's resonances keep their bins at every speed) "
         "or orders (to --max-order)",
@@ -261,9 +281,33 @@ def add_ml_commands(sub) -> None:
     g.add_argument(
         "--circular-shift",
         action=argparse.BooleanOptionalAction,
-        default=False,
+        default=True,
         help="turn each training input by a random number of frames around the "
         "revolution (the cracked tooth may sit at any angle)",
+    )
+    p.add_argument(
+        "--jobs",
+        type=positive_int,
+        default=default_jobs(),
+        help="worker processes that compute the inputs' cache (default: the available cores; "
+        "the run does not depend on it)",
+    )
+    _add_cache_dir(p)
+    g = p.add_argument_group("noise augmentation")
+    g.add_argument(
+        "--noise-copies",
+        type=int,
+        default=2,
+        help="noisy copies of every training record, white noise at a drawn SNR "
+        "(default %(default)s; 0: none)",
+    )
+    g.add_argument(
+        "--noise-snr-db",
+        type=float,
+        nargs=2,
+        metavar=("LOW", "HIGH"),
+        default=(0.0, 25.0),
+        help="range of the copies' SNR against the record, dB (default 0 25)",
     )
     _add_common(p)
     _add_device(p)
@@ -294,6 +338,7 @@ def add_ml_commands(sub) -> None:
         "the members that may read each record (order-axis runs only within "
         "their training speeds)",
     )
+    _add_cache_dir(p)
     _add_device(p)
     p.set_defaults(func=_evaluate)
 

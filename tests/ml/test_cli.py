@@ -50,6 +50,26 @@ def test_train_evaluate_baseline_end_to_end(dataset, tmp_path, capsys):
     assert (tmp_path / "baseline" / "indicators" / "metrics-test.json").is_file()
 
 
+def test_runs_share_a_cache_and_noise_options_reach_the_run(dataset, tmp_path, capsys):
+    cache = tmp_path / "cache"
+    common = [str(dataset), "--epochs", "1", "--input", "time", "--cache-dir", str(cache)]
+    for name, extra in (("a", []), ("b", ["--noise-copies", "1", "--noise-snr-db", "3", "9"])):
+        args = ["train", *common, "--out", str(tmp_path / name), "--jobs", "2", *extra]
+        assert main(args) == 0
+    assert not (tmp_path / "a" / "cache").exists() and not (tmp_path / "b" / "cache").exists()
+    # the records' inputs, the default's two copies and run b's one copy
+    assert len(list(cache.glob("*/spectrograms.npy"))) == 4
+    info = json.loads((tmp_path / "b" / "run.json").read_text())
+    assert (info["hyperparameters"]["noise_copies"], info["hyperparameters"]["noise_snr_db"]) == (
+        1,
+        [3.0, 9.0],
+    )
+    before = sorted(cache.rglob("*"))
+    evaluate = ["evaluate", str(tmp_path / "b"), "--data", str(dataset), "--cache-dir", str(cache)]
+    assert main(evaluate) == 0
+    assert sorted(cache.rglob("*")) == before
+
+
 @pytest.mark.parametrize(
     "args, message",
     [
@@ -130,7 +150,8 @@ def test_cli_defaults_match_the_library_defaults():
         sync.max_frequency_hz,
         sync.frequency_bins,
     )
-    assert args.circular_shift is hp.circular_shift is False
+    assert args.circular_shift is hp.circular_shift
+    assert (args.noise_copies, tuple(args.noise_snr_db)) == (hp.noise_copies, hp.noise_snr_db)
     assert args.input == DEFAULT_INPUT
     assert (args.seed, args.device, args.threads, args.split_set) == (0, "cpu", 1, None)
 

@@ -124,6 +124,21 @@ def test_spectrograms_do_not_depend_on_sharding(dataset, tmp_path):
         assert one.metadata(split)["sample_id"].equals(three.metadata(split)["sample_id"])
 
 
+def test_spectrograms_and_noisy_copies_do_not_depend_on_the_worker_count(tmp_path):
+    from ml.augment import NoiseAugmentation, noisy_copies
+
+    sharded = make_dataset(tmp_path / "sharded", shards_per_split=3)
+    augmentation = NoiseAugmentation(copies=1, snr_db=(0.0, 10.0))
+    one = open_data(sharded, transform=TRANSFORM, cache_dir=tmp_path / "one")
+    two = open_data(sharded, transform=TRANSFORM, cache_dir=tmp_path / "two", jobs=2)
+    assert not two.cache_hit
+    np.testing.assert_array_equal(one.values, two.values)
+    np.testing.assert_array_equal(
+        noisy_copies(one, augmentation, tmp_path / "one")[0],
+        noisy_copies(two, augmentation, tmp_path / "two", jobs=2)[0],
+    )
+
+
 def test_split_set_assigns_rows_by_specimen(tmp_path):
     root = make_dataset(tmp_path / "data")
     write_split_set(

@@ -42,7 +42,10 @@ def test_run_folder_layout(trained_run, dataset):
     best = min(history["epochs"], key=lambda r: (-r["validation_accuracy"], r["validation_loss"]))
     assert history["best_epoch"] == best["epoch"] == info["best_epoch"]
     assert history["selected_on"] == "validation_accuracy"
-    assert len(list((trained_run / "cache").glob("*/spectrograms.npy"))) == 1
+    # the records' inputs and those of each noisy copy
+    copies = info["hyperparameters"]["noise_copies"]
+    assert copies == Hyperparameters().noise_copies > 0
+    assert len(list((trained_run / "cache").glob("*/spectrograms.npy"))) == 1 + copies
 
 
 def test_model_loads_with_weights_only(trained_run):
