@@ -42,11 +42,13 @@ metrics). :func:`results_document` collects the test scores into the
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import platform
 import time
 import warnings
+from collections.abc import Iterator
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -58,8 +60,9 @@ from datagen.errors import ParameterError, require_int
 
 SEEDS = (41, 42, 43)
 """Seeds of every model on every split set."""
-MODELS = ("cnn", "cnn_frequency", "cnn_ensemble", "indicators", "majority", "ceiling")
-"""Models of the results, in table order; ``ceiling`` is :mod:`datagen.release.ceiling`."""
+MODELS = ("cnn", "cnn_order", "cnn_ensemble", "indicators", "majority", "ceiling", "cnn_ceiling")
+"""Models of the results, in table order; ``ceiling`` and ``cnn_ceiling`` are
+:mod:`datagen.release.ceiling`."""
 METRICS = ("accuracy", "balanced_accuracy", "macro_f1", "healthy_auroc", "severity_spearman")
 """Test metrics in the results table (the last two ``None`` where undefined)."""
 FAULT_METRICS = (
@@ -138,10 +141,9 @@ def run_baselines(
     Returns the run entries (sorted by split set, model, seed), the model descriptions and the
     times (``indicators``, ``cnn``, ``forest``, ``baselines``), in seconds.
     """
-    from joblib import Parallel, delayed, parallel_config
+    from joblib import Parallel, delayed
 
     from ml.baselines import indicator_table
-    from ml.data import open_data
 
     root = Path(root)
     log = log or (lambda message: None)
@@ -149,8 +151,7 @@ def run_baselines(
     features = indicator_table(open_dataset(root), channel=CHANNEL)
     indicators_s = time.perf_counter() - start
     log(f"indicators of {len(features)} records in {indicators_s:.1f} s")
-    for transform, _ in cnn_members().values():  # fill the shared cache before the workers
-        open_data(root, transform=transform, cache_dir=cache_dir)
+    fill_cache(root, cache_dir, jobs=jobs)
     tasks = [
         (name, kind, seed)
         for name in split_sets
@@ -170,14 +171,7 @@ def run_baselines(
         for name, kind, seed in tasks
     )
     runs, models, cnn_s, forest_s = [], {}, 0.0, 0.0
-    with (
-        parallel_config(backend="loky", n_jobs=jobs, inner_max_num_threads=1),
-        warnings.catch_warnings(),
-    ):
-        # loky replaces a worker whose memory grew (a torch run) between tasks, and says so
-        warnings.filterwarnings(
-            "ignore", message="A worker stopped while some jobs", category=UserWarning
-        )
+    with quiet_workers(jobs):
         for outcome in Parallel(return_as="generator_unordered")(calls):
             entries, described, seconds = outcome
             runs += entries
@@ -201,6 +195,22 @@ def run_baselines(
         "baselines": time.perf_counter() - start,
     }
     return runs, {name: models[name] for name in MODELS if name in models}, timing
+
+
+@contextlib.contextmanager
+def quiet_workers(jobs: int) -> Iterator[None]:
+    """joblib's loky backend with ``jobs`` single-threaded workers, without the warning it gives
+    when it replaces a worker whose memory grew (a torch run) between tasks."""
+    from joblib import parallel_config
+
+    with (
+        parallel_config(backend="loky", n_jobs=jobs, inner_max_num_threads=1),
+        warnings.catch_warnings(),
+    ):
+        warnings.filterwarnings(
+            "ignore", message="A worker stopped while some jobs", category=UserWarning
+        )
+        yield
 
 
 def _run_one(
@@ -242,20 +252,86 @@ def _run_one(
 def cnn_members(channel: str = CHANNEL) -> dict[str, tuple[object, dict[str, object]]]:
     """The release's two CNNs by model name: (input transform, hyperparameter overrides).
 
-    ``cnn`` reads the default input (:func:`ml.inputs.default_transform`, orders);
-    ``cnn_frequency`` the same input on the frequency axis, turned by a random whole number of
-    frames in training (``axis="frequency"``, ``circular_shift``). ``cnn_ensemble`` combines
-    their class probabilities by :data:`ENSEMBLE_RULE` (:mod:`ml.ensemble`).
+    ``cnn`` is the default of :func:`ml.train.train` (:func:`ml.inputs.default_transform` on
+    the frequency axis, turned by a random whole number of frames and trained on noisy copies
+    of its records, :class:`ml.train.Hyperparameters`); ``cnn_order`` the same input on the
+    order axis, unturned. ``cnn_ensemble`` combines their class probabilities by
+    :data:`ENSEMBLE_RULE` (:mod:`ml.ensemble`).
     """
     from dataclasses import replace
 
     from ml.inputs import default_transform
 
-    order = default_transform(channel)
+    default = default_transform(channel)
     return {
-        "cnn": (order, {}),
-        "cnn_frequency": (replace(order, axis="frequency"), {"circular_shift": True}),
+        "cnn": (default, {}),
+        "cnn_order": (replace(default, axis="order"), {"circular_shift": False}),
     }
+
+
+def fill_cache(root: Path, cache_dir, members: dict | None = None, *, jobs: int = 1) -> None:
+    """Compute the inputs of every CNN of ``members`` (default :func:`cnn_members`), and their
+    noisy copies, into the shared cache in ``jobs`` processes before the runs start."""
+    from ml.augment import noisy_copies
+    from ml.data import open_data
+    from ml.train import Hyperparameters
+
+    for transform, overrides in (cnn_members() if members is None else members).values():
+        spectrograms = open_data(root, transform=transform, cache_dir=cache_dir, jobs=jobs)
+        augmentation = Hyperparameters(**overrides).noise_augmentation()
+        if augmentation is not None:
+            noisy_copies(spectrograms, augmentation, cache_dir, jobs=jobs)
+
+
+def train_and_score(
+    root: Path,
+    split_set: str,
+    seed: int,
+    budget: BaselineBudget,
+    cache_dir: str,
+    model: str,
+    member: tuple[object, dict[str, object]],
+    folder: Path,
+) -> tuple[dict, dict]:
+    """Train CNN ``member`` (input transform, hyperparameter overrides) into ``folder`` within
+    ``budget`` and score it once on ``test``.
+
+    Returns its run entry (model name ``model``, with ``best_epoch`` and ``epochs_run``) and
+    its ``models`` description.
+    """
+    transform, overrides = member
+    from ml.evaluate import evaluate
+    from ml.train import Hyperparameters, train
+
+    began = time.perf_counter()
+    hyperparameters = Hyperparameters(
+        epochs=budget.epochs, patience=budget.patience, batch_size=budget.batch_size, **overrides
+    )
+    run = train(
+        root,
+        folder,
+        transform=transform,
+        hyperparameters=hyperparameters,
+        seed=seed,
+        split_set=split_set,
+        threads=budget.threads,
+        overwrite=True,
+        progress=False,
+        cache_dir=cache_dir,
+    )
+    metrics = evaluate(folder, root, split="test", threads=budget.threads, cache_dir=cache_dir)
+    entry = entry_of(split_set, model, seed, metrics, time.perf_counter() - began)
+    entry.update(best_epoch=run["best_epoch"], epochs_run=run["epochs_run"])
+    described = {
+        "class": run["model"]["class"],
+        "n_parameters": run["model"]["n_parameters"],
+        "hyperparameters": run["hyperparameters"],
+        "input": run.get("input", "time"),
+        "transform": run["transform"],
+        "threads": budget.threads,
+        "selection": SELECTION_WORDS[hyperparameters.select_on],
+    }
+    return entry, described
 
 
 def _cnn_runs(
@@ -265,46 +341,15 @@ def _cnn_runs(
     ensemble's ``fit_s`` is the time of all three."""
     start = time.perf_counter()
     from ml.ensemble import RULES, evaluate_ensemble
-    from ml.evaluate import evaluate
-    from ml.train import Hyperparameters, train
 
     entries, described, folders = [], {}, []
     members = cnn_members()
-    for model, (transform, overrides) in members.items():
-        began = time.perf_counter()
+    for model, member in members.items():
         folder = root / BASELINE_DIR / split_set / f"{model}-seed{seed}"
-        hyperparameters = Hyperparameters(
-            epochs=budget.epochs,
-            patience=budget.patience,
-            batch_size=budget.batch_size,
-            **overrides,
-        )
-        run = train(
-            root,
-            folder,
-            transform=transform,
-            hyperparameters=hyperparameters,
-            seed=seed,
-            split_set=split_set,
-            threads=budget.threads,
-            overwrite=True,
-            progress=False,
-            cache_dir=cache_dir,
-        )
-        metrics = evaluate(folder, root, split="test", threads=budget.threads, cache_dir=cache_dir)
-        entry = entry_of(split_set, model, seed, metrics, time.perf_counter() - began)
-        entry.update(best_epoch=run["best_epoch"], epochs_run=run["epochs_run"])
+        where = (root, split_set, seed, budget, cache_dir)
+        entry, described[model] = train_and_score(*where, model, member, folder)
         entries.append(entry)
         folders.append(folder)
-        described[model] = {
-            "class": run["model"]["class"],
-            "n_parameters": run["model"]["n_parameters"],
-            "hyperparameters": run["hyperparameters"],
-            "input": run.get("input", "time"),
-            "transform": run["transform"],
-            "threads": budget.threads,
-            "selection": SELECTION_WORDS[hyperparameters.select_on],
-        }
     metrics = evaluate_ensemble(
         folders,
         root,

@@ -29,6 +29,14 @@ from datagen.dataset.scenario import CHANNEL_UNITS
 from datagen.dataset.splits import SplitSet
 from datagen.release.baselines import MODELS
 from datagen.release.card_limits import contact_losses, span, uses_and_limits
+from datagen.release.card_models import (
+    ceiling_words,
+    cnn_training_words,
+    ensemble_rule,
+    second_member,
+    second_member_words,
+    selection_words,
+)
 from datagen.release.fault_card import (
     FAULT_METRIC_NAMES,
     fault_column_docs,
@@ -61,11 +69,13 @@ INPUT_WORDS = {
 
 MODEL_NAMES = {
     "cnn": "CNN",
-    "cnn_frequency": "CNN, frequency axis",
+    "cnn_order": "CNN, order axis",
+    "cnn_frequency": "CNN, frequency axis",  # the second member before v1 1.4.0 and v2 2.3.0
     "cnn_ensemble": "CNN ensemble (orders + frequency)",
     "indicators": "indicators",
     "majority": "majority class",
     "ceiling": "noise-free ceiling (indicators)",
+    "cnn_ceiling": "noise-free ceiling (CNN)",
 }
 
 COLUMN_DOCS = (
@@ -475,10 +485,9 @@ def _results_section(results: dict | None, class_names: list[str]) -> str:
         f"(`ml.model.SeverityCNN`, {cnn['n_parameters']} parameters) on "
         f"{INPUT_WORDS.get(cnn.get('input', 'time'), cnn.get('input'))}; Adam with a "
         f"one-cycle learning rate, at most {cnn['hyperparameters']['epochs']} epochs, the "
-        f"weights of the epoch with the {_selection(cnn)}. The same CNN on the frequency "
-        "axis (order bins mapped to Hz with the record's mean shaft speed, each training input "
-        "turned by a random whole number of frames), and the ensemble of the two: the "
-        f"{_ensemble_rule(results)} (`ml.ensemble`). The indicators: computed order "
+        f"weights of the epoch with the {selection_words(cnn)}; {cnn_training_words(cnn)}. "
+        f"{second_member_words(results)}, and the ensemble of the two: the "
+        f"{ensemble_rule(results)} (`ml.ensemble`). The indicators: computed order "
         "tracking on `speed_hz`, the synchronous average, its residual and difference signals "
         "over every mesh harmonic in the order band, FM0, FM4, M6A, M8A, NA4, NB4, energy "
         "ratio, sideband level factor, sideband energy ratio, per-tooth residual energy peak "
@@ -486,12 +495,7 @@ def _results_section(results: dict | None, class_names: list[str]) -> str:
         "fluctuation from `speed_hz`; gradient boosting or a random forest, chosen on "
         "validation per run from a fixed grid (`models.indicators.candidates`). The majority "
         "class of train. Each fits on `train`, selects on `validation` only, "
-        "and is scored once on `test`. The noise-free ceiling is the indicator model fitted "
-        "and scored on the noise-free twin of the data (the same specimens, conditions and "
-        "seeds, background noise off; rebuilt by the release, config hash "
-        f"`{(results.get('ceiling') or {}).get('config_hash', 'n/a')[:16]}`): what the "
-        "pipeline reads with a perfect sensor, so what the noise costs and what the physics "
-        "itself hides. "
+        f"and is scored once on `test`. {ceiling_words(results)} "
         + scores_text(results)
         + "\n\n"
         + results_table(results)
@@ -506,7 +510,7 @@ def _results_section(results: dict | None, class_names: list[str]) -> str:
         f"{timing['indicators']:.0f} s; summed over the runs, CNN {timing['cnn']:.0f} s and "
         f"indicators with majority {timing['forest']:.0f} s; noise-free twin and ceiling "
         f"{timing.get('ceiling', 0.0):.0f} s). Every run's folder is under "
-        "`baselines/<split set>/` (`cnn-seed41/` and `cnn_frequency-seed41/`: weights, "
+        f"`baselines/<split set>/` (`cnn-seed41/` and `{second_member(results)}-seed41/`: weights, "
         "normalisation, history, metrics; `cnn_ensemble-seed41/`: its metrics and members; "
         "`forest-seed41/`: the indicator model's and the majority class's metrics)."
     )
@@ -558,25 +562,6 @@ def regime_table(results: dict) -> str:
         name = MODEL_NAMES.get(model, model)
         lines.append(f"| {split_set} | {name} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
-
-
-def _ensemble_rule(results: dict) -> str:
-    """How the CNN ensemble combines its members, in words (results before 1.3.0 and 2.2.0
-    took the plain mean and carry no ``rule_key``)."""
-    if (results["models"].get("cnn_ensemble") or {}).get("rule_key") != "speed_gated":
-        return "mean of their class probabilities"
-    return (
-        "mean class probability of the members that may read each record: a record whose "
-        "mean shaft speed lies outside the range of the order-axis member's train records "
-        "is left to the frequency-axis member, whose spectral axis keeps the structure's "
-        "resonances in their bins at every speed"
-    )
-
-
-def _selection(cnn: dict) -> str:
-    """How the CNN's kept epoch was chosen (results without the key kept the lowest
-    validation loss)."""
-    return cnn.get("selection", "lowest validation loss")
 
 
 def _summary_rows(results: dict):

@@ -267,11 +267,22 @@ def _baselines(
         )
         twin = Path(scratch) / "noise-free-twin"
         ceiling_runs, ceiling = run_ceiling(
-            config, split_sets, folder=twin, seeds=budget.seeds, channel=CHANNEL, jobs=jobs, log=log
+            config,
+            split_sets,
+            folder=twin,
+            budget=budget,
+            cache_dir=cache,
+            channel=CHANNEL,
+            jobs=jobs,
+            log=log,
         )
     runs += ceiling_runs
     models["ceiling"] = {
         "pipeline": "the indicators model, fitted, selected and scored on the noise-free twin"
+    }
+    models["cnn_ceiling"] = {
+        "pipeline": "the default CNN without noisy copies, trained, selected and scored on "
+        "the noise-free twin"
     }
     timing["ceiling"] = ceiling["build_s"] + ceiling["fit_s"]
     timing["baselines"] = time.perf_counter() - start

@@ -87,9 +87,15 @@ def test_the_card_says_how_the_data_is_made_and_how_to_check_it(released):
         "datagen release config.toml",
         "datagen verify DIR --regenerate 20",
         "| iid | CNN |",
-        "| iid | CNN, frequency axis |",
+        "| iid | CNN, order axis |",
         "| iid | CNN ensemble (orders + frequency) |",
         "| iid | indicators |",
+        "| iid | noise-free ceiling (CNN) |",
+        "spectral axis in Hz (order bins mapped with the record's mean shaft speed); each "
+        "training input turned by a random whole number of frames; each drawn from the record "
+        "or one of its 2 noisy copies (white noise at an SNR of 0-25 dB",
+        "the indicator model and the CNN (without noisy copies) are fitted and scored on the "
+        "noise-free twin",
         "| severity_extrap | majority class |",
         "records (0.0 %) separate",
         "* One fault type (a straight root crack",
@@ -138,20 +144,23 @@ def test_results_json_has_every_run_and_a_summary_over_the_seeds(released):
         "baselines",
     }
     assert results["models"]["cnn"]["hyperparameters"]["epochs"] == 1
-    for model in ("cnn", "cnn_frequency"):  # each run keeps its best validation accuracy
+    for model in ("cnn", "cnn_order"):  # each run keeps its best validation accuracy
         assert results["models"][model]["hyperparameters"]["select_on"] == "accuracy"
         assert results["models"][model]["selection"] == SELECTION_WORDS["accuracy"]
     assert (released / "baselines" / "cross_snr" / "cnn-seed42" / "model.pt").is_file()
-    frequency = results["models"]["cnn_frequency"]
-    assert frequency["transform"]["axis"] == "frequency"
-    assert frequency["hyperparameters"]["circular_shift"] is True
-    assert results["models"]["cnn_ensemble"]["members"] == ["cnn", "cnn_frequency"]
+    default, order = results["models"]["cnn"], results["models"]["cnn_order"]
+    assert (default["transform"]["axis"], order["transform"]["axis"]) == ("frequency", "order")
+    assert default["hyperparameters"]["circular_shift"] is True
+    assert default["hyperparameters"]["noise_copies"] == 2
+    assert order["hyperparameters"]["circular_shift"] is False
+    assert results["models"]["cnn_ensemble"]["members"] == ["cnn", "cnn_order"]
+    assert results["ceiling"]["models"]["cnn_ceiling"] == "cnn, without noisy copies"
     ensemble = json.loads(
         (
             released / "baselines" / "cross_snr" / "cnn_ensemble-seed42" / "metrics-test.json"
         ).read_text()
     )
-    assert [Path(m).name for m in ensemble["members"]] == ["cnn-seed42", "cnn_frequency-seed42"]
+    assert [Path(m).name for m in ensemble["members"]] == ["cnn-seed42", "cnn_order-seed42"]
     entry = next(
         r
         for r in runs
