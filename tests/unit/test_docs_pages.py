@@ -44,7 +44,7 @@ def test_check_names_each_stale_page_and_docs_rewrites_it(checkout, capsys):
     assert main(["docs", "--check", "--root", str(checkout)]) == 0
     page = checkout / docs_pages.CONFIG_PAGE
     page.write_text(page.read_text().replace("| `noise.snr_db` |", "| `noise.snr` |"))
-    release = checkout / docs_pages.RELEASES_FOLDER / "benchmark-v1-1.3.0.json"
+    release = checkout / docs_pages.RELEASES_FOLDER / "benchmark-v1-1.4.0.json"
     document = json.loads(release.read_text())
     document["metrics"]["rows"][2]["values"][0] = [0.5, 0.1]  # iid, the ensemble's accuracy
     release.write_text(json.dumps(document))
@@ -143,6 +143,7 @@ def test_release_files_hold_whole_tables():
     assert {(d["release"], d["version"]) for d in documents} == {
         ("benchmark-faults-v1", "1.0.0"),
         ("benchmark-v1", "1.3.0"),
+        ("benchmark-v1", "1.4.0"),
         ("benchmark-v2", "2.2.0"),
         ("prognostics-v1", "1.1.0"),
     }
