@@ -48,9 +48,14 @@ from datagen.dataset.manifest import MANIFEST_NAME, ManifestEntry, read_manifest
 from datagen.dataset.plan import Plan, ShardTask, make_plan
 from datagen.dataset.scenario import (
     CHANNEL_UNITS,
+    REFERENCE_LABEL,
+    REFERENCE_SPLIT,
     acquisition_chain,
+    draw_reference,
     draw_sample,
     draw_specimen,
+    fault_free,
+    locate_sample,
     physics_scenario,
     record,
     sample_grid,
@@ -175,17 +180,22 @@ class SampleRenderer:
         self.simulate_s = 0.0
         self.noise_s = 0.0
         self._specimen = None
+        self._key = None
         self._table = None
 
     def render(self, sample_id: int, split: str) -> tuple[dict, dict[str, np.ndarray]]:
         """The scalar row (a dict of :func:`columns_of`) and the float32 channels of one sample."""
-        specimen_id_, index = divmod(int(sample_id), self.config.dataset.samples_per_specimen)
+        specimen_id_, index, is_reference = locate_sample(self.config, int(sample_id))
         start = time.perf_counter()
-        if self._specimen is None or self._specimen.specimen_id != specimen_id_:
-            self._specimen = draw_specimen(self.config, specimen_id=specimen_id_)
+        key = (specimen_id_, is_reference)
+        if self._specimen is None or self._key != key:
+            drawn = draw_specimen(self.config, specimen_id=specimen_id_)
+            self._specimen = fault_free(drawn) if is_reference else drawn
+            self._key = key
             self._table = None if self._specimen.life else self._specimen.mesh_table()
         specimen = self._specimen
-        sample = draw_sample(self.config, specimen, index=index)
+        draw = draw_reference if is_reference else draw_sample
+        sample = draw(self.config, specimen, index=index)
         table = self._table or specimen.mesh_table(sample.crack)
         response = simulate(
             physics_scenario(specimen, sample, table, self._end_s),
@@ -199,7 +209,7 @@ class SampleRenderer:
         signals = record(self.config, specimen, sample, response)
         self.simulate_s += middle - start
         self.noise_s += time.perf_counter() - middle
-        label = sample_label(self.config, specimen, sample)
+        label = REFERENCE_LABEL if is_reference else sample_label(self.config, specimen, sample)
         crack = sample.crack or specimen.crack
         forces = [response.min_mesh_force_n, response.min_pair_force_n]
         row = {
@@ -207,7 +217,7 @@ class SampleRenderer:
             "specimen_id": specimen.specimen_id,
             "split": split,
             "label": label,
-            "label_name": self.config.classes[label].name,
+            "label_name": REFERENCE_SPLIT if is_reference else self.config.classes[label].name,
             "crack_depth_m": 0.0 if crack is None else crack.depth_m,
             "crack_ratio": 0.0 if crack is None else crack.ratio(specimen.pair.pinion),
             "crack_angle_rad": specimen.crack_angle_rad,
@@ -633,7 +643,7 @@ def finish(
         "rows": sum(e.rows for e in entries),
         "splits": {
             split: sum(e.rows for e in entries if e.split == split)
-            for split in SPLITS
+            for split in (*SPLITS, REFERENCE_SPLIT)
             if any(e.split == split for e in entries)
         },
     }

@@ -24,7 +24,7 @@ from datagen.dataset.gears import gears_card
 from datagen.dataset.guarantee import GUARANTEE
 from datagen.dataset.manifest import ManifestEntry
 from datagen.dataset.plan import Plan
-from datagen.dataset.scenario import CHANNEL_UNITS
+from datagen.dataset.scenario import CHANNEL_UNITS, REFERENCE_SPLIT
 from datagen.errors import ParameterError
 
 CARD_NAME = "README.md"
@@ -134,7 +134,9 @@ def size_category(rows: int) -> str:
 
 
 def files_by_split(entries: list[ManifestEntry]) -> dict[str, list[str]]:
-    splits = [split for split in SPLITS if any(e.split == split for e in entries)]
+    splits = [
+        split for split in (*SPLITS, REFERENCE_SPLIT) if any(e.split == split for e in entries)
+    ]
     return {split: sorted(e.path for e in entries if e.split == split) for split in splits}
 
 
@@ -143,6 +145,18 @@ def data_files(files: dict[str, list[str]]) -> list[dict]:
 
 
 # --- the build's card ----------------------------------------------------------------------
+
+
+def reference_text(config: Config) -> str:
+    """What the ``reference`` split holds."""
+    return (
+        f"The `reference` split holds {config.dataset.reference_records} reference records of "
+        "every specimen: its own gear pair before the fault (the same gear errors, bearings and "
+        "transfer path; no crack, tooth fault or bearing defect), reference r at the speed "
+        "profile and load of the specimen's record r, with its own sensor noise. They carry "
+        "label -1 (`label_name` `reference`) and belong to no train, validation or test split: "
+        "read a record against its specimen's references (`ml.reference`), never as a row."
+    )
 
 
 def write_dataset_card(root: Path, plan: Plan, entries: list[ManifestEntry]) -> Path:
@@ -182,11 +196,13 @@ def _card_body(plan: Plan, files: dict[str, list[str]], rows: int) -> str:
         "|---|---|---|---|",
     ]
     for split, paths in files.items():
-        n = len(plan.specimens[split])
-        lines.append(
-            f"| {split} | {len(paths)} | {int(plan.records[split].sum())} | "
-            f"{n // config.specimen_groups} |"
-        )
+        if split == REFERENCE_SPLIT:
+            n, records = plan.n_specimens, plan.n_specimens * config.dataset.reference_records
+        else:
+            n, records = len(plan.specimens[split]), int(plan.records[split].sum())
+        lines.append(f"| {split} | {len(paths)} | {records} | {n // config.specimen_groups} |")
+    if config.dataset.reference_records:
+        lines += ["", reference_text(config)]
     lines += ["", *class_table(config)]
     lines += [
         "",

@@ -171,6 +171,7 @@ class Config(Table):
         _check_signal(self)
         _check_grades(self)
         _check_growth(self)
+        _check_references(self)
         _check_tacho(self)
         return self
 
@@ -498,10 +499,27 @@ def _check_tacho(config: Config) -> None:
             raise ConfigError("tacho.pulses_per_rev", tacho.pulses_per_rev, error.allowed) from None
 
 
+def _check_references(config: Config) -> None:
+    d = config.dataset
+    if d.reference_records > d.samples_per_specimen:
+        raise ConfigError(
+            "dataset.reference_records",
+            d.reference_records,
+            f"0 to dataset.samples_per_specimen = {d.samples_per_specimen} (reference r is "
+            "recorded at the condition of record r)",
+        )
+
+
 def _check_growth(config: Config) -> None:
     growth = config.growth
     if not growth.enabled:
         return
+    if config.dataset.reference_records:
+        raise ConfigError(
+            "dataset.reference_records",
+            config.dataset.reference_records,
+            "0 with [growth] (a life's first records, before its crack grows, are its reference)",
+        )
     if config.crack.depth_unit != "ratio":
         raise ConfigError(
             "crack.depth_unit",
@@ -617,7 +635,8 @@ def config_data(config: Config) -> dict:
 
     A regime's unset override keys are left out, and so are an empty ``regimes`` array, a
     ``[growth]`` table that is not enabled, a ``[gears]`` table of the default set (tian-2004
-    as it is), an empty ``[specimen.gears]`` and ``[tacho]`` without a ``tacho`` channel, so configs without them keep the data (and the
+    as it is), an empty ``[specimen.gears]``, ``[tacho]`` without a ``tacho`` channel and
+    ``dataset.reference_records = 0``, so configs without them keep the data (and the
     :func:`config_hash`) they had before they existed.
     """
     data = config.model_dump(mode="json", exclude_none=True)
@@ -631,6 +650,8 @@ def config_data(config: Config) -> dict:
         del data["specimen"]["gears"]
     if TACHO_CHANNEL not in config.signal.channels:
         del data["tacho"]
+    if not config.dataset.reference_records:
+        del data["dataset"]["reference_records"]
     return data
 
 

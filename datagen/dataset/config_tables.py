@@ -78,6 +78,13 @@ class DatasetConfig(Table):
         "samples (operating conditions) per specimen; with [growth], the most records a "
         "life may have",
     )
+    reference_records: Annotated[int, Integer(0, 1000)] = key(
+        0,
+        "extra records of every specimen's own gear pair before the fault (crack depth 0, "
+        "same errors, bearings and transfer path); reference r is recorded at the speed and "
+        "load of the specimen's record r, with its own sensor noise; split 'reference', "
+        "label -1; at most samples_per_specimen, not with [growth]",
+    )
 
 
 class SignalConfig(Table):

@@ -10,7 +10,9 @@ A specimen has ``samples_per_specimen`` records; a life has as many as its monit
 gives (:mod:`datagen.dataset.life`), at most that. Record ``j`` of a specimen has ``sample_id =
 specimen_id * samples_per_specimen + j``. A split's records, in ``sample_id`` order, are cut
 into shards of ``output.shard_size`` rows (each life's records into shards of their own, so no
-shard holds two lives); the shard list is train, then validation, then test.
+shard holds two lives); the shard list is train, then validation, then test. With
+``dataset.reference_records``, the reference records of all specimens, in ``sample_id`` order,
+follow in shards of the split ``reference``.
 """
 
 from __future__ import annotations
@@ -20,7 +22,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from datagen.dataset.config import SPLITS, Config, config_hash
-from datagen.dataset.scenario import SPLIT_STREAM, draw_specimen, seed_sequence, specimen_id
+from datagen.dataset.scenario import (
+    REFERENCE_SPLIT,
+    SPLIT_STREAM,
+    draw_specimen,
+    locate_sample,
+    seed_sequence,
+    specimen_id,
+)
 from datagen.dataset.shards import shard_name
 from datagen.errors import ParameterError
 
@@ -54,6 +63,10 @@ class Plan:
 
     def sample_ids(self, task: ShardTask) -> np.ndarray:
         """The ``sample_id`` values of ``task``'s rows, increasing."""
+        if task.split == REFERENCE_SPLIT:
+            d = self.config.dataset
+            first = self.n_specimens * d.samples_per_specimen
+            return first + np.arange(task.start, task.stop, dtype=np.int64)
         per = self.config.dataset.samples_per_specimen
         ends = np.cumsum(self.records[task.split])
         positions = np.arange(task.start, task.stop)
@@ -71,8 +84,13 @@ class Plan:
 
     @property
     def n_samples(self) -> int:
-        """Records in all splits."""
+        """Records in all splits (reference records not counted)."""
         return int(sum(n.sum() for n in self.records.values()))
+
+    def split_of_sample(self, sample_id: int) -> str:
+        """The split holding record ``sample_id``: its specimen's, or ``reference``."""
+        specimen, _, is_reference = locate_sample(self.config, sample_id)
+        return REFERENCE_SPLIT if is_reference else self.split_of(specimen)
 
     def split_of(self, specimen: int) -> str:
         """The split holding specimen id ``specimen``."""
@@ -150,6 +168,7 @@ def make_plan(config: Config) -> Plan:
             )
             for i, (start, stop) in enumerate(bounds)
         ]
+    tasks += _reference_tasks(config, sum(len(ids) for ids in specimens.values()))
     return Plan(
         config=config,
         config_hash=config_hash(config),
@@ -157,6 +176,24 @@ def make_plan(config: Config) -> Plan:
         tasks=tuple(tasks),
         records=records,
     )
+
+
+def _reference_tasks(config: Config, n_specimens: int) -> list[ShardTask]:
+    """The shards of the ``reference`` split: every specimen's reference records, in
+    ``sample_id`` (so specimen) order, ``output.shard_size`` rows each."""
+    total = n_specimens * config.dataset.reference_records
+    bounds = _shard_bounds(np.array([total]), config.output.shard_size, per_life=False)
+    return [
+        ShardTask(
+            split=REFERENCE_SPLIT,
+            index=i,
+            count=len(bounds),
+            path=shard_name(REFERENCE_SPLIT, i, len(bounds), config.output.format),
+            start=start,
+            stop=stop,
+        )
+        for i, (start, stop) in enumerate(bounds if total else [])
+    ]
 
 
 def record_counts(config: Config, specimen_ids: np.ndarray) -> np.ndarray:

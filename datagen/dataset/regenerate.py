@@ -58,13 +58,12 @@ def regenerate(root: str | os.PathLike, *, count: int, seed: int = 0) -> Regener
     picks = np.sort(np.random.default_rng(seed).choice(rows, size=min(count, rows), replace=False))
     chosen = dataset.metadata.iloc[picks]
     renderer = SampleRenderer(plan.config)
-    per = plan.config.dataset.samples_per_specimen
     checked, mismatched, close, largest = [], [], [], 0.0
     for path, group in chosen.groupby(SHARD_COLUMN, sort=True):
         shard = read_shard(root / path)
         position = {int(sid): i for i, sid in enumerate(shard.columns["sample_id"])}
         for sample_id in (int(s) for s in group["sample_id"]):
-            row, signals = renderer.render(sample_id, plan.split_of(sample_id // per))
+            row, signals = renderer.render(sample_id, plan.split_of_sample(sample_id))
             checked.append(sample_id)
             verdict, ulps = _compare_row(shard, position[sample_id], row, signals)
             largest = max(largest, ulps) if verdict != "differ" else largest

@@ -2,7 +2,9 @@
 
 Ids. Specimen ``k`` of class ``label`` has ``specimen_id = label * K + k`` (K specimens per
 class); sample ``j`` of a specimen has ``sample_id = specimen_id * J + j`` (J samples per
-specimen).
+specimen). With ``dataset.reference_records = R``, reference record ``r`` of a specimen follows
+all of them: ``sample_id = S * J + specimen_id * R + r`` (S specimens in all), so adding
+reference records keeps every other record's id and bytes (:func:`locate_sample`).
 
 Seeds. Every draw comes from ``numpy.random.SeedSequence(dataset.seed, spawn_key=key)`` with
 
@@ -14,7 +16,8 @@ Seeds. Every draw comes from ``numpy.random.SeedSequence(dataset.seed, spawn_key
 - ``key = (2, label)`` for the split assignment of a class's specimens (:mod:`datagen.dataset.build`),
 - ``key = (3, label)`` for the deal of a class's specimens to the operating regimes
   (:func:`regime_of`; only for configs with ``[[regimes]]``),
-- ``key = (4, set, label)`` for the choices of the named split sets (:mod:`datagen.dataset.splits`).
+- ``key = (4, set, label)`` for the choices of the named split sets (:mod:`datagen.dataset.splits`),
+- ``key = (5, label, k, r)`` for reference record ``r`` of a specimen, drawn like a sample.
 
 So a sample's bytes depend on the config and its ids only, never on workers, shard sizes,
 backends or execution order; and the keys do not depend on the class, specimen or sample
@@ -74,7 +77,13 @@ from datagen.physics.tacho import Tachometer
 from datagen.physics.tooth_faults import ToothFault, fault_from_severity, make_fault
 
 SPECIMEN_STREAM, SAMPLE_STREAM, SPLIT_STREAM, REGIME_STREAM, SPLIT_SET_STREAM = 0, 1, 2, 3, 4
+REFERENCE_STREAM = 5
 """First element of the spawn key of each kind of draw."""
+
+REFERENCE_SPLIT = "reference"
+"""The ``split`` value of reference records: they belong to no train, validation or test."""
+REFERENCE_LABEL = -1
+"""The ``label`` of reference records (``label_name`` :data:`REFERENCE_SPLIT`): no class."""
 
 CHANNEL_UNITS = {
     "accel_pinion_x": "m/s^2",
@@ -358,6 +367,86 @@ def draw_sample(config: Config, specimen: Specimen, *, index: int) -> Sample:
     """
     k = specimen.specimen_id - specimen.label * config.dataset.specimens_per_class
     sequence = seed_sequence(config, SAMPLE_STREAM, specimen.label, k, index)
+    sample_id = specimen.specimen_id * config.dataset.samples_per_specimen + index
+    return _draw_sample(config, specimen, sequence, sample_id=sample_id, index=index)
+
+
+def draw_reference(config: Config, specimen: Specimen, *, index: int) -> Sample:
+    """Draw reference record ``index`` of ``specimen`` (key ``(5, label, k, r)``).
+
+    It is recorded at the operating condition of the specimen's record ``index`` (speed
+    profile, load), as a baseline run at the same set point; its sensor noise (SNR, colour and
+    the noise itself, from the specimen's regime) and tachometer jitter come from its own
+    generator. Simulate it on :func:`fault_free` of the specimen.
+    """
+    condition = draw_sample(config, specimen, index=index)
+    k = specimen.specimen_id - specimen.label * config.dataset.specimens_per_class
+    sequence = seed_sequence(config, REFERENCE_STREAM, specimen.label, k, index)
+    level_seed, noise_seed, tacho_seed = sequence.spawn(3)
+    rng = np.random.default_rng(level_seed)
+    noise = config.conditions(specimen.regime)[1]
+    snr_db, color_alpha = noise.snr_db.sample(rng), noise.color_alpha.sample(rng)
+    if not noise.enabled:
+        snr_db = color_alpha = math.nan
+    return replace(
+        condition,
+        sample_id=reference_sample_id(config, specimen.specimen_id, index),
+        seed=int(sequence.generate_state(1, np.uint64)[0] >> np.uint64(1)),
+        snr_db=snr_db,
+        color_alpha=color_alpha,
+        noise_seed=noise_seed,
+        tacho_seed=tacho_seed,
+        bearing_seed=None,
+    )
+
+
+def fault_free(specimen: Specimen) -> Specimen:
+    """``specimen`` before its fault: the same gear pair, errors, bearings and transfer path,
+    with no crack, tooth fault or bearing defect."""
+    return replace(specimen, crack=None, fault=None, bearing=None, life=None, severity=0.0)
+
+
+def reference_sample_id(config: Config, specimen_id: int, index: int) -> int:
+    """``sample_id`` of reference record ``index`` of specimen ``specimen_id``."""
+    d = config.dataset
+    if not 0 <= index < d.reference_records:
+        raise ParameterError("index", index, f"0 to {d.reference_records - 1} (reference_records)")
+    first = config.specimen_groups * d.specimens_per_class * d.samples_per_specimen
+    return first + specimen_id * d.reference_records + index
+
+
+def locate_sample(config: Config, sample_id: int) -> tuple[int, int, bool]:
+    """``(specimen_id, index, is_reference)`` of ``sample_id`` (see the module's ids).
+
+    Examples
+    --------
+    >>> from datagen.dataset.config import load_config
+    >>> config = load_config()
+    >>> locate_sample(config, 18)
+    (4, 2, False)
+    """
+    d = config.dataset
+    specimens = config.specimen_groups * d.specimens_per_class
+    first = specimens * d.samples_per_specimen
+    end = first + specimens * d.reference_records
+    if not 0 <= sample_id < end:
+        raise ParameterError("sample_id", sample_id, f"an id of this config, 0 to {end - 1}")
+    if sample_id < first:
+        return (*divmod(int(sample_id), d.samples_per_specimen), False)
+    specimen_id, index = divmod(int(sample_id) - first, d.reference_records)
+    return specimen_id, index, True
+
+
+def _draw_sample(
+    config: Config,
+    specimen: Specimen,
+    sequence: np.random.SeedSequence,
+    *,
+    sample_id: int,
+    index: int = 0,
+) -> Sample:
+    """The condition, noise and seeds of one record from ``sequence`` (``index``: its place in
+    a life)."""
     # a third child for the tachometer's jitter, a fourth for a bearing defect: spawning them
     # leaves the first ones as they were
     condition_seed, noise_seed, tacho_seed, bearing_seed = sequence.spawn(4)
@@ -386,7 +475,7 @@ def draw_sample(config: Config, specimen: Specimen, *, index: int) -> Sample:
         )
     )
     return Sample(
-        sample_id=specimen.specimen_id * config.dataset.samples_per_specimen + index,
+        sample_id=sample_id,
         specimen_id=specimen.specimen_id,
         seed=int(sequence.generate_state(1, np.uint64)[0] >> np.uint64(1)),
         profile_kind=kind,
