@@ -10,11 +10,15 @@ FM4, M6A, M8A, NA4, NB4, energy ratio, sideband level factor and energy ratio, p
 residual energy, noise floors from the spread between revolutions), plus the mean speed and its
 fluctuation read off the speed channel. A classifier from a small fixed grid of scikit-learn
 histogram gradient boosting and random forests (:data:`CANDIDATES`) is fitted on ``train`` and
-the one of highest ``validation`` accuracy kept. A baseline run folder holds::
+the one of highest ``validation`` accuracy kept. On a dataset with reference records a third
+baseline, ``indicators_ref``, reads each record against its specimen's reference
+(:func:`ml.reference.reference_table`), with the same choice of classifier. A baseline run
+folder holds::
 
     RUN/run.json                                  dataset hash, split set, settings, versions
     RUN/majority/metrics-<split>.json, confusion-<split>.png, probabilities-<split>.npy
     RUN/indicators/metrics-<split>.json, confusion-<split>.png, probabilities-<split>.npy
+    RUN/indicators_ref/...                        the same, with reference records only
 """
 
 from __future__ import annotations
@@ -39,11 +43,21 @@ from datagen.errors import ParameterError, require_int
 from ml.data import dataset_hash, split_assignment, split_rows
 from ml.fault_scores import fault_classes
 from ml.metrics import compute_metrics, write_metrics
+from ml.reference import has_references, reference_table
 from ml.train import check_run_folder, clear_run_folder, write_json
 
-__all__ = ["BASELINES", "CANDIDATES", "EVALUATION_SPLITS", "indicator_table", "run_baselines"]
+__all__ = [
+    "BASELINES",
+    "CANDIDATES",
+    "REFERENCE_BASELINE",
+    "EVALUATION_SPLITS",
+    "indicator_table",
+    "run_baselines",
+]
 
 BASELINES = ("majority", "indicators")
+REFERENCE_BASELINE = "indicators_ref"
+"""The baseline that reads a record against its reference (datasets with reference records)."""
 EVALUATION_SPLITS = ("validation", "test")
 _CLASSIFIERS = {
     "sklearn.ensemble.HistGradientBoostingClassifier": HistGradientBoostingClassifier,
@@ -88,8 +102,9 @@ def run_baselines(
     progress: bool = True,
     features: pd.DataFrame | None = None,
     angle_source: str = "speed",
+    reference_features: pd.DataFrame | None = None,
 ) -> dict[str, dict[str, dict[str, object]]]:
-    """Fit both baselines on ``train``; write and return their metrics per split.
+    """Fit the baselines on ``train``; write and return their metrics per split.
 
     Parameters
     ----------
@@ -113,11 +128,15 @@ def run_baselines(
     angle_source : str
         Where the shaft angle comes from: ``"speed"`` (the exact ``speed_hz`` channel) or
         ``"tacho"`` (the pulse train, as a test rig records it).
+    reference_features : DataFrame, optional
+        :func:`ml.reference.reference_table` of this dataset, computed once and reused (only
+        for a dataset with reference records).
 
     Returns
     -------
     dict
-        ``{baseline: {split: metrics}}`` for :data:`BASELINES` and the present
+        ``{baseline: {split: metrics}}`` for :data:`BASELINES` (and
+        :data:`REFERENCE_BASELINE` on a dataset with reference records) and the present
         :data:`EVALUATION_SPLITS`. Each entry also holds ``probabilities``, the class
         probabilities of the split's rows (shape ``(n_rows, n_classes)``, rows in
         :func:`~ml.data.split_rows` order), which the run folder keeps as
@@ -154,6 +173,19 @@ def run_baselines(
     classifier, chosen, tried = _select_classifier(
         features.to_numpy(), labels, train_rows, validation_rows, seed=seed
     )
+    names, described = BASELINES, {}
+    if has_references(dataset.metadata):
+        if reference_features is None:
+            reference_features = reference_table(
+                dataset, features, channel=channel, angle_source=angle_source
+            )
+        reference_classifier, reference_chosen, reference_tried = _select_classifier(
+            reference_features.to_numpy(), labels, train_rows, validation_rows, seed=seed
+        )
+        names = (*BASELINES, REFERENCE_BASELINE)
+        described[REFERENCE_BASELINE] = _description(
+            reference_features, reference_chosen, reference_tried
+        )
     # the most frequent training class; the lowest label on a tie
     majority = int(np.bincount(labels[train_rows], minlength=len(class_names)).argmax())
     one_hot = np.eye(len(class_names))[majority]
@@ -162,11 +194,14 @@ def run_baselines(
         "indicators": lambda rows: _class_probabilities(
             classifier, features.iloc[rows].to_numpy(), len(class_names)
         ),
+        REFERENCE_BASELINE: lambda rows: _class_probabilities(
+            reference_classifier, reference_features.iloc[rows].to_numpy(), len(class_names)
+        ),
     }
 
     clear_run_folder(out)
     results = {}
-    for name in BASELINES:
+    for name in names:
         results[name] = {}
         for split in splits:
             rows = split_rows(dataset.metadata, assignment, split)
@@ -198,19 +233,25 @@ def run_baselines(
             "channel": channel,
             "baselines": {
                 "majority": {"class": majority},
-                "indicators": {
-                    "features": list(features.columns),
-                    "classifier": chosen[0],
-                    "parameters": chosen[1],
-                    "selection": "highest validation accuracy",
-                    "candidates": tried,
-                },
+                "indicators": _description(features, chosen, tried),
+                **described,
             },
             "seed": seed,
             "versions": _versions(dataset.file_metadata),
         },
     )
     return results
+
+
+def _description(features: pd.DataFrame, chosen: tuple, tried: list[dict]) -> dict[str, object]:
+    """How an indicator baseline was fitted, for ``run.json``."""
+    return {
+        "features": list(features.columns),
+        "classifier": chosen[0],
+        "parameters": chosen[1],
+        "selection": "highest validation accuracy",
+        "candidates": tried,
+    }
 
 
 def indicator_table(

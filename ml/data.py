@@ -32,10 +32,12 @@ import torch
 from datagen.dataset.files import atomic_write_text
 from datagen.dataset.hashing import content_hash
 from datagen.dataset.reader import Dataset, open_dataset
+from datagen.dataset.scenario import REFERENCE_SPLIT
 from datagen.dataset.shards import read_shard
 from datagen.dataset.splits import specimen_list_sha256
 from datagen.errors import ParameterError, require_int, require_range
 from ml.model import MIN_FRAMES
+from ml.reference import matched_references, measured_speeds
 
 __all__ = [
     "SPEED_CHANNEL",
@@ -282,7 +284,9 @@ class SpectrogramSet:
 
     Build with :func:`open_data`. ``values`` holds one spectrogram per row in ``sample_id``
     order (a read-only memory map of the cache); ``cache_hit`` tells whether it was read from
-    the cache rather than computed.
+    the cache rather than computed. With ``references`` (the metadata position of each row's
+    reference record, :func:`ml.reference.matched_references`) every row reads as its
+    spectrogram stacked on its change against its reference's, ``2 n_freq_bins`` bins.
     """
 
     dataset: Dataset
@@ -291,6 +295,7 @@ class SpectrogramSet:
     assignment: np.ndarray
     values: np.ndarray
     cache_hit: bool
+    references: np.ndarray | None = None
 
     @property
     def splits(self) -> tuple[str, ...]:
@@ -308,10 +313,17 @@ class SpectrogramSet:
 
     def log_spectrograms(self, split: str, values: np.ndarray | None = None) -> np.ndarray:
         """Un-normalised log spectrograms ``(n, n_freq_bins, n_frames)`` of ``split`` (a copy);
-        from ``values`` (one per row in ``sample_id`` order, as ``self.values``) when given."""
+        from ``values`` (one per row in ``sample_id`` order, as ``self.values``) when given.
+        With ``references``, each stacked on its change against its reference's (from the
+        same ``values``)."""
         ids = self.dataset.metadata["sample_id"].to_numpy()
         source = self.values if values is None else values
-        return source[np.searchsorted(np.sort(ids), ids[self._rows(split)])]
+        rows = self._rows(split)
+        own = source[np.searchsorted(np.sort(ids), ids[rows])]
+        if self.references is None:
+            return own
+        reference = source[np.searchsorted(np.sort(ids), ids[self.references[rows]])]
+        return np.concatenate([own, own - reference], axis=1)
 
     def fit_normalization(self) -> Normalization:
         """Per-bin statistics of the ``train`` split, and of no other."""
@@ -391,7 +403,8 @@ def split_assignment(dataset: Dataset, split_set: str | None = None) -> np.ndarr
     """Split name of every row of ``dataset.metadata`` (``""`` where a split set omits it).
 
     Without ``split_set`` the ``split`` column decides; with one, the row's ``specimen_id``
-    and the lists of :func:`load_split_set`.
+    and the lists of :func:`load_split_set`. Reference records (``split`` ``reference``) are in
+    no split of a split set: they are read beside their specimen's records, never as rows.
     """
     if split_set is None:
         return dataset.metadata["split"].to_numpy(dtype=str)
@@ -403,7 +416,11 @@ def split_assignment(dataset: Dataset, split_set: str | None = None) -> np.ndarr
             f"split set {split_set!r}", f"specimens {unknown[:10]}", "specimen ids of this dataset"
         )
     split_of = {i: split for split, ids in specimens.items() for i in ids}
-    return np.array([split_of.get(i, "") for i in dataset.metadata["specimen_id"]], dtype=str)
+    assignment = np.array(
+        [split_of.get(i, "") for i in dataset.metadata["specimen_id"]], dtype=object
+    )
+    assignment[dataset.metadata["split"].to_numpy() == REFERENCE_SPLIT] = ""
+    return assignment.astype(str)
 
 
 def split_rows(metadata: pd.DataFrame, assignment: np.ndarray, split: str) -> np.ndarray:
@@ -428,6 +445,7 @@ def open_data(
     split_set: str | None = None,
     expected_hash: str | None = None,
     jobs: int = 1,
+    reference: bool = False,
 ) -> SpectrogramSet:
     """Open a built dataset as spectrograms, computing them once into ``cache_dir``.
 
@@ -446,6 +464,9 @@ def open_data(
         written.
     jobs : int
         Worker processes that compute a missing cache entry (:func:`write_cache`).
+    reference : bool
+        Read every row against its specimen's reference record (a dataset built with
+        ``dataset.reference_records``; :attr:`SpectrogramSet.references`).
     """
     root = Path(root)
     if not (root / "manifest.json").is_file():
@@ -462,6 +483,9 @@ def open_data(
             f"{root} (dataset hash {data_hash[:16]}...)",
             f"the dataset the run was trained on (dataset hash {expected_hash[:16]}...)",
         )
+    references = (
+        matched_references(dataset.metadata, measured_speeds(dataset)) if reference else None
+    )
     folder = Path(cache_dir) / transform.cache_key(data_hash)
     cache_hit = (folder / "info.json").is_file()
     if not cache_hit:
@@ -473,6 +497,7 @@ def open_data(
         assignment=assignment,
         cache_hit=cache_hit,
         values=np.load(folder / "spectrograms.npy", mmap_mode="r"),
+        references=references,
     )
 
 

@@ -123,6 +123,7 @@ def score_run(
             cache_dir=run / "cache" if cache_dir is None else cache_dir,
             split_set=info["split_set"],
             expected_hash=info["dataset_hash"],
+            reference=info.get("reference", False),
         )
         normalization = Normalization.from_dict(
             json.loads((run / "normalization.json").read_text(encoding="utf-8"))

@@ -175,6 +175,7 @@ def train(
     progress: bool = True,
     cache_dir: str | os.PathLike | None = None,
     jobs: int = 1,
+    reference: bool = False,
 ) -> dict[str, object]:
     """Train a run into folder ``out`` and return its ``run.json`` document.
 
@@ -209,6 +210,10 @@ def train(
     jobs : int
         Worker processes that compute missing cache entries (the inputs and their noisy
         copies); the run does not depend on it.
+    reference : bool
+        Read every record against its specimen's reference record: the input is its
+        spectrogram stacked on its change against the reference's (a dataset built with
+        ``dataset.reference_records``; :mod:`ml.reference`).
     """
     out = Path(out)
     transform = default_transform() if transform is None else transform
@@ -226,7 +231,12 @@ def train(
     with torch_settings(threads), torch.random.fork_rng(devices=_rng_devices(device)):
         torch.manual_seed(dropout_seed)
         spectrograms = open_data(
-            data, transform=transform, cache_dir=cache, split_set=split_set, jobs=jobs
+            data,
+            transform=transform,
+            cache_dir=cache,
+            split_set=split_set,
+            jobs=jobs,
+            reference=reference,
         )
         normalization = spectrograms.fit_normalization()
         augmentation = hyperparameters.noise_augmentation()
@@ -265,6 +275,7 @@ def train(
         "class_names": class_names,
         "input": transform.input,
         "transform": transform.to_dict(),
+        "reference": reference,
         "input_shape": [
             train_set.inputs.shape[1],
             transform.input_frames or train_set.inputs.shape[2],

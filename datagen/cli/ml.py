@@ -71,6 +71,7 @@ def _train(args: argparse.Namespace) -> int:
         overwrite=args.overwrite,
         jobs=args.jobs,
         cache_dir=args.cache_dir,
+        reference=args.reference,
     )
     print(
         f"wrote {args.out}: best epoch {run['best_epoch']} of {run['epochs_run']}, "
@@ -284,6 +285,12 @@ def add_ml_commands(sub) -> None:
         default=True,
         help="turn each training input by a random number of frames around the "
         "revolution (the cracked tooth may sit at any angle)",
+    )
+    g.add_argument(
+        "--reference",
+        action="store_true",
+        help="read each record against its specimen's reference record (a dataset with "
+        "dataset.reference_records): its input stacked on the change against the reference's",
     )
     p.add_argument(
         "--jobs",
