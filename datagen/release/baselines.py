@@ -60,9 +60,21 @@ from datagen.errors import ParameterError, require_int
 
 SEEDS = (41, 42, 43)
 """Seeds of every model on every split set."""
-MODELS = ("cnn", "cnn_order", "cnn_ensemble", "indicators", "majority", "ceiling", "cnn_ceiling")
-"""Models of the results, in table order; ``ceiling`` and ``cnn_ceiling`` are
-:mod:`datagen.release.ceiling`."""
+MODELS = (
+    "cnn",
+    "cnn_order",
+    "cnn_ensemble",
+    "cnn_ref",
+    "indicators",
+    "indicators_ref",
+    "majority",
+    "ceiling",
+    "cnn_ceiling",
+)
+"""Models of the results, in table order; ``cnn_ref`` and ``indicators_ref`` (the default CNN
+and the indicators reading each record against its reference, :mod:`ml.reference`) only on a
+dataset with reference records;
+``ceiling`` and ``cnn_ceiling`` are :mod:`datagen.release.ceiling`."""
 METRICS = ("accuracy", "balanced_accuracy", "macro_f1", "healthy_auroc", "severity_spearman")
 """Test metrics in the results table (the last two ``None`` where undefined)."""
 FAULT_METRICS = (
@@ -144,11 +156,18 @@ def run_baselines(
     from joblib import Parallel, delayed
 
     from ml.baselines import indicator_table
+    from ml.reference import has_references, reference_table
 
     root = Path(root)
     log = log or (lambda message: None)
     start = time.perf_counter()
-    features = indicator_table(open_dataset(root), channel=CHANNEL)
+    dataset = open_dataset(root)
+    features = indicator_table(dataset, channel=CHANNEL)
+    references = (
+        reference_table(dataset, features, channel=CHANNEL)
+        if has_references(dataset.metadata)
+        else None
+    )
     indicators_s = time.perf_counter() - start
     log(f"indicators of {len(features)} records in {indicators_s:.1f} s")
     fill_cache(root, cache_dir, jobs=jobs)
@@ -166,7 +185,7 @@ def run_baselines(
             seed,
             budget,
             str(cache_dir),
-            features if kind == "forest" else None,
+            (features, references) if kind == "forest" else references is not None,
         )
         for name, kind, seed in tasks
     )
@@ -188,6 +207,8 @@ def run_baselines(
                 )
     runs.sort(key=lambda r: (split_sets.index(r["split_set"]), MODELS.index(r["model"]), r["seed"]))
     models["indicators"]["features"] = list(features.columns)
+    if references is not None:
+        models["indicators_ref"]["features"] = list(references.columns)
     timing = {
         "indicators": indicators_s,
         "cnn": cnn_s,
@@ -222,10 +243,11 @@ def _run_one(
     cache_dir: str,
     features,
 ) -> tuple[list[dict], dict, float]:
-    """The CNN runs (both members and their ensemble), or one forest-and-majority run, in a
-    worker; their test scores."""
+    """The CNN runs (both members and their ensemble, and ``cnn_ref`` where ``features`` is
+    True), or one forest-and-majority run on ``features`` (the indicator and reference tables),
+    in a worker; their test scores."""
     if kind == "cnn":
-        return _cnn_runs(Path(root), split_set, seed, budget, cache_dir)
+        return _cnn_runs(Path(root), split_set, seed, budget, cache_dir, reference=features)
     start = time.perf_counter()
     folder = Path(root) / BASELINE_DIR / split_set / f"{kind}-seed{seed}"
     from ml.baselines import run_baselines as fit_baselines
@@ -238,15 +260,18 @@ def _run_one(
         seed=seed,
         overwrite=True,
         progress=False,
-        features=features,
+        features=features[0],
+        reference_features=features[1],
     )
     seconds = time.perf_counter() - start
-    entries = [
-        entry_of(split_set, name, seed, results[name]["test"], seconds)
-        for name in ("indicators", "majority")
-    ]
-    entries[0].update(chosen_classifier(folder))
-    return entries, describe_indicators(), seconds
+    names = [name for name in ("indicators", "indicators_ref", "majority") if name in results]
+    entries = [entry_of(split_set, name, seed, results[name]["test"], seconds) for name in names]
+    for entry in entries[:-1]:
+        entry.update(chosen_classifier(folder, entry["model"]))
+    described = describe_indicators()
+    if "indicators_ref" in results:
+        described["indicators_ref"] = dict(described["indicators"])
+    return entries, described, seconds
 
 
 def cnn_members(channel: str = CHANNEL) -> dict[str, tuple[object, dict[str, object]]]:
@@ -292,9 +317,11 @@ def train_and_score(
     model: str,
     member: tuple[object, dict[str, object]],
     folder: Path,
+    reference: bool = False,
 ) -> tuple[dict, dict]:
     """Train CNN ``member`` (input transform, hyperparameter overrides) into ``folder`` within
-    ``budget`` and score it once on ``test``.
+    ``budget`` and score it once on ``test``; with ``reference``, reading each record against
+    its reference (:func:`ml.train.train`).
 
     Returns its run entry (model name ``model``, with ``best_epoch`` and ``epochs_run``) and
     its ``models`` description.
@@ -318,6 +345,7 @@ def train_and_score(
         overwrite=True,
         progress=False,
         cache_dir=cache_dir,
+        reference=reference,
     )
     metrics = evaluate(folder, root, split="test", threads=budget.threads, cache_dir=cache_dir)
     entry = entry_of(split_set, model, seed, metrics, time.perf_counter() - began)
@@ -330,15 +358,23 @@ def train_and_score(
         "transform": run["transform"],
         "threads": budget.threads,
         "selection": SELECTION_WORDS[hyperparameters.select_on],
+        **({"reference": True} if reference else {}),
     }
     return entry, described
 
 
 def _cnn_runs(
-    root: Path, split_set: str, seed: int, budget: BaselineBudget, cache_dir: str
+    root: Path,
+    split_set: str,
+    seed: int,
+    budget: BaselineBudget,
+    cache_dir: str,
+    *,
+    reference: bool = False,
 ) -> tuple[list[dict], dict, float]:
-    """Both CNNs of :func:`cnn_members` and their ensemble on one split set and seed; the
-    ensemble's ``fit_s`` is the time of all three."""
+    """Both CNNs of :func:`cnn_members` and their ensemble on one split set and seed (the
+    ensemble's ``fit_s`` is the time of all three); with ``reference``, also ``cnn_ref``: the
+    default CNN reading each record against its reference."""
     start = time.perf_counter()
     from ml.ensemble import RULES, evaluate_ensemble
 
@@ -366,6 +402,13 @@ def _cnn_runs(
         "rule": RULES[ENSEMBLE_RULE],
         "rule_key": ENSEMBLE_RULE,
     }
+    if reference:
+        folder = root / BASELINE_DIR / split_set / f"cnn_ref-seed{seed}"
+        where = (root, split_set, seed, budget, cache_dir)
+        entry, described["cnn_ref"] = train_and_score(
+            *where, "cnn_ref", members["cnn"], folder, reference=True
+        )
+        entries.append(entry)
     return entries, described, seconds
 
 
@@ -383,13 +426,11 @@ def describe_indicators() -> dict[str, dict]:
     }
 
 
-def chosen_classifier(folder: Path) -> dict[str, object]:
-    """``classifier`` and ``parameters`` that the indicator run in ``folder`` chose on validation."""
+def chosen_classifier(folder: Path, model: str = "indicators") -> dict[str, object]:
+    """``classifier`` and ``parameters`` that the indicator baseline ``model`` of the run in
+    ``folder`` chose on validation."""
     info = json.loads((folder / "run.json").read_text(encoding="utf-8"))["baselines"]
-    return {
-        "classifier": info["indicators"]["classifier"],
-        "parameters": info["indicators"]["parameters"],
-    }
+    return {"classifier": info[model]["classifier"], "parameters": info[model]["parameters"]}
 
 
 def entry_of(split_set: str, model: str, seed: int, metrics: dict, seconds: float) -> dict:

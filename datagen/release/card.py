@@ -18,6 +18,7 @@ from datagen.dataset.card import (
     class_table,
     data_files,
     files_by_split,
+    reference_text,
     size_category,
     write_card,
 )
@@ -37,6 +38,7 @@ from datagen.release.card_models import (
     second_member_words,
     selection_words,
 )
+from datagen.release.card_reference import reference_section
 from datagen.release.fault_card import (
     FAULT_METRIC_NAMES,
     fault_column_docs,
@@ -73,6 +75,8 @@ MODEL_NAMES = {
     "cnn_frequency": "CNN, frequency axis",  # the second member before v1 1.4.0 and v2 2.3.0
     "cnn_ensemble": "CNN ensemble (orders + frequency)",
     "indicators": "indicators",
+    "cnn_ref": "CNN against the reference",
+    "indicators_ref": "indicators against the reference",
     "majority": "majority class",
     "ceiling": "noise-free ceiling (indicators)",
     "cnn_ceiling": "noise-free ceiling (CNN)",
@@ -296,11 +300,23 @@ def _intro(plan: Plan, rows: int, version: str, content_hash: str) -> str:
         "with a root crack on one pinion tooth, for machine-learning fault diagnosis. "
         f"{rows} records of {sig.duration_s:g} s at {sig.fs_hz:g} Hz from {plan.n_specimens} "
         f"specimens (independent gear pairs, {config.dataset.specimens_per_class} per class, "
-        f"{config.dataset.samples_per_specimen} records each) in {len(config.classes)} "
+        f"{config.dataset.samples_per_specimen} records each"
+        + (
+            f" and {config.dataset.reference_records} reference records"
+            if config.dataset.reference_records
+            else ""
+        )
+        + f") in {len(config.classes)} "
         "severity classes, with a continuous ground-truth crack depth on every record, the "
         "exact shaft speed sampled with the vibration, and official split sets grouped by "
         "specimen. Made by the gearbox digital twin `datagen` "
         f"{datagen.__version__}; content hash `{content_hash}`."
+        + (
+            "\n\n" + reference_text(config) + " They are the `reference` split of the "
+            "`default` config of this card."
+            if config.dataset.reference_records
+            else ""
+        )
     )
 
 
@@ -501,6 +517,7 @@ def _results_section(results: dict | None, class_names: list[str]) -> str:
         + results_table(results)
         + "\n\n"
         + fault_tables(results, class_names)
+        + reference_section(results, MODEL_NAMES)
         + "Test accuracy per operating regime (mean over the seeds):\n\n"
         + regime_table(results)
         + "\n\n"

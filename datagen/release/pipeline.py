@@ -49,6 +49,7 @@ from datagen.dataset.manifest import (
     write_manifest,
 )
 from datagen.dataset.plan import make_plan
+from datagen.dataset.scenario import REFERENCE_SPLIT
 from datagen.dataset.splits import (
     SPLIT_DIR,
     SplitSet,
@@ -231,9 +232,14 @@ def release(
 
 
 def _shard_specimens(plan) -> dict[str, set[int]]:
-    """``{shard path: specimen ids of its rows}`` of every planned shard."""
+    """``{shard path: specimen ids of its rows}`` of every planned shard but the reference
+    records' (they are in no split of a split set)."""
     per = plan.config.dataset.samples_per_specimen
-    return {task.path: {int(i) // per for i in plan.sample_ids(task)} for task in plan.tasks}
+    return {
+        task.path: {int(i) // per for i in plan.sample_ids(task)}
+        for task in plan.tasks
+        if task.split != REFERENCE_SPLIT
+    }
 
 
 def _remove_results(root: Path) -> None:
