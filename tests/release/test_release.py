@@ -230,13 +230,14 @@ def test_bad_version_and_layout_fail_before_anything_is_written(tmp_path, capsys
     assert not out.exists()
 
 
-def test_v2_is_v1_plus_the_realistic_chain_and_the_load_that_keeps_contact():
+def test_v2_is_v1_plus_the_realistic_chain_the_load_that_keeps_contact_and_references():
     from datagen.dataset.config import differing_keys, load_config
 
     v1, v2 = load_config(V1), load_config(V2)
     check_layout(v2)
     assert differing_keys(v1, v2) == [
         "dataset.name",
+        "dataset.reference_records",
         "noise.color_alpha",
         "noise.tones",
         "operating.load_nm",
@@ -247,6 +248,8 @@ def test_v2_is_v1_plus_the_realistic_chain_and_the_load_that_keeps_contact():
     assert v2.noise.color_alpha.support[0] > 0.0 and v2.noise.tones
     # ten times v1's load: below it the ISO-graded pairs lose contact (see the config)
     assert min(v2.operating.load_nm.support) >= 10 * min(v1.operating.load_nm.support)
+    # one reference per record: every record has one at its own set point (release 2.3.0)
+    assert v2.dataset.reference_records == v2.dataset.samples_per_specimen
 
 
 def test_release_configs_pin_the_step_that_meets_the_line_bar():

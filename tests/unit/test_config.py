@@ -356,6 +356,7 @@ def test_datagen_config_lists_every_key_with_type_default_and_range(capsys):
     # others are not in its data
     parts = ("faults", "faults[].fault", "faults[].severity", "faults[].bearing")
     keys += [f"classes[].{k}" for k in ("fault", "bearing", "severity", *parts, *FAULT_SIZE_KEYS)]
+    keys.append("dataset.reference_records")  # 0 by default, and never with [growth]
     assert len(keys) == len(reference_rows()) > 30
     for row in reference_rows():
         assert row.key in keys
