@@ -385,19 +385,17 @@ def draw_reference(config: Config, specimen: Specimen, *, index: int) -> Sample:
     level_seed, noise_seed, tacho_seed = sequence.spawn(3)
     rng = np.random.default_rng(level_seed)
     noise = config.conditions(specimen.regime)[1]
-    snr_db, color_alpha = noise.snr_db.sample(rng), noise.color_alpha.sample(rng)
+    levels = {"snr_db": noise.snr_db.sample(rng), "color_alpha": noise.color_alpha.sample(rng)}
     if not noise.enabled:
-        snr_db = color_alpha = math.nan
-    return replace(
-        condition,
-        sample_id=reference_sample_id(config, specimen.specimen_id, index),
-        seed=int(sequence.generate_state(1, np.uint64)[0] >> np.uint64(1)),
-        snr_db=snr_db,
-        color_alpha=color_alpha,
-        noise_seed=noise_seed,
-        tacho_seed=tacho_seed,
-        bearing_seed=None,
-    )
+        levels = dict.fromkeys(levels, math.nan)
+    seeds = {"noise_seed": noise_seed, "tacho_seed": tacho_seed, "bearing_seed": None}
+    sample_id = reference_sample_id(config, specimen.specimen_id, index)
+    return replace(condition, sample_id=sample_id, seed=_row_seed(sequence), **levels, **seeds)
+
+
+def _row_seed(sequence: np.random.SeedSequence) -> int:
+    """The ``seed`` column of a record: 63 bits of its sequence's state."""
+    return int(sequence.generate_state(1, np.uint64)[0] >> np.uint64(1))
 
 
 def fault_free(specimen: Specimen) -> Specimen:
@@ -477,7 +475,7 @@ def _draw_sample(
     return Sample(
         sample_id=sample_id,
         specimen_id=specimen.specimen_id,
-        seed=int(sequence.generate_state(1, np.uint64)[0] >> np.uint64(1)),
+        seed=_row_seed(sequence),
         profile_kind=kind,
         profile=profile,
         mean_speed_hz=mean_hz,
