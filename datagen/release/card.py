@@ -83,7 +83,12 @@ MODEL_NAMES = {
 }
 
 COLUMN_DOCS = (
-    ("sample_id", "int64", "", "unique record id: specimen_id x samples_per_specimen + j"),
+    (
+        "sample_id",
+        "int64",
+        "",
+        "unique record id: specimen_id x samples_per_specimen + j (reference records after all)",
+    ),
     (
         "specimen_id",
         "int64",
@@ -94,9 +99,10 @@ COLUMN_DOCS = (
         "split",
         "string",
         "",
-        "the iid split (train, validation, test); other split sets are in splits/<name>.json",
+        "the iid split (train, validation, test; reference for reference records); other split "
+        "sets are in splits/<name>.json",
     ),
-    ("label", "int64", "", "severity class index, 0 = healthy (the table above)"),
+    ("label", "int64", "", "severity class index, 0 = healthy (the table above); -1: reference"),
     ("label_name", "string", "", "class name"),
     ("crack_depth_m", "float64", "m", "root-crack depth q on pinion tooth 0 (0 when healthy)"),
     (
