@@ -18,7 +18,7 @@ import pandas as pd
 from datagen.analysis.spectra import spectrogram
 from datagen.dataset.config import load_config
 from datagen.dataset.reader import SHARD_COLUMN, Dataset, open_dataset
-from datagen.dataset.scenario import draw_specimen
+from datagen.dataset.scenario import REFERENCE_SPLIT, draw_specimen
 from datagen.dataset.shards import read_shard
 from datagen.errors import ParameterError
 
@@ -42,6 +42,7 @@ def summary(root: str | os.PathLike) -> str:
         "channels     " + ", ".join(f"{name} ({units[name]})" for name in dataset.channels),
         f"on disk      {len(manifest.shards)} {formats} shards, {_size(size)}",
         *_lives_line(meta),
+        *_reference_line(meta),
         "",
         _table(meta, classes),
     ]
@@ -56,6 +57,16 @@ def _lives_line(meta: pd.DataFrame) -> list[str]:
     return [
         f"lives        {len(lives)} run to failure ({modes}); failure at "
         f"{lives['failure_cycle'].min():.3g}-{lives['failure_cycle'].max():.3g} cycles"
+    ]
+
+
+def _reference_line(meta: pd.DataFrame) -> list[str]:
+    references = meta[meta["split"] == REFERENCE_SPLIT]
+    if references.empty:
+        return []
+    return [
+        f"references   {len(references)} of {references['specimen_id'].nunique()} specimens "
+        "(split reference, label -1: each specimen's gear pair before the fault)"
     ]
 
 

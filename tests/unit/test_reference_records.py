@@ -135,6 +135,16 @@ def test_sample_ids_locate_records_and_references():
         reference_sample_id(config, 0, REFERENCES)
 
 
+def test_inspect_counts_the_references_apart_from_the_classes(builds):
+    from datagen.dataset.inspection import summary
+
+    text = summary(builds[REFERENCES].root)
+    assert f"references   {2 * SPECIMENS * REFERENCES} of {2 * SPECIMENS} specimens" in text
+    assert "\nreferences " not in summary(builds[0].root)
+    all_row = next(line for line in text.splitlines() if line.strip().startswith("all"))
+    assert int(all_row.split()[-2]) == 2 * SPECIMENS * RECORDS  # records, not references
+
+
 def test_regenerate_finds_the_reference_records_identical(builds):
     report = regenerate(builds[REFERENCES].root, count=len(builds[REFERENCES].metadata))
     assert report.passed and len(report.checked) == len(builds[REFERENCES].metadata)
