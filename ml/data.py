@@ -429,11 +429,13 @@ def split_rows(metadata: pd.DataFrame, assignment: np.ndarray, split: str) -> np
     Raises
     ------
     ParameterError
-        If no row is assigned to ``split``; the message lists the splits there are.
+        If no row is assigned to ``split``, or it is the reference records' (which have no
+        class); the message lists the splits there are.
     """
     rows = np.flatnonzero(assignment == split)
-    if len(rows) == 0:
-        raise ParameterError("split", split, f"one of {sorted(set(assignment.tolist()) - {''})}")
+    splits = sorted(set(assignment.tolist()) - {"", REFERENCE_SPLIT})
+    if len(rows) == 0 or split == REFERENCE_SPLIT:
+        raise ParameterError("split", split, f"one of {splits}")
     return rows[np.argsort(metadata["sample_id"].to_numpy()[rows], kind="stable")]
 
 

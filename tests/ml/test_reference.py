@@ -132,3 +132,11 @@ def test_a_cnn_reads_the_record_stacked_on_its_change_and_scores_it_the_same_way
     best = history["epochs"][history["best_epoch"] - 1]
     accuracy = np.mean(scored.probabilities.argmax(axis=1) == scored.labels)
     assert accuracy == pytest.approx(best["validation_accuracy"])
+
+
+def test_the_reference_split_is_no_split_to_score(dataset, tmp_path):
+    spectrograms = open_data(dataset, transform=default_transform(), cache_dir=tmp_path)
+    with pytest.raises(
+        ParameterError, match=r"split: must be one of \['test', 'train', 'validation'\]"
+    ):
+        spectrograms.metadata("reference")
