@@ -375,12 +375,20 @@ def results_page(root: str | os.PathLike) -> str:
 def readme_summary(root: str | os.PathLike) -> str:
     """The README's results table: test accuracy of the current classification releases."""
     documents = [d for d in current_releases(root) if d["kind"] == "classification"]
-    models = ("CNN ensemble (orders + frequency)", "indicators")
-    short = {"CNN ensemble (orders + frequency)": "CNN ensemble", "indicators": "indicators"}
+    short = {
+        "CNN ensemble (orders + frequency)": "CNN ensemble",
+        "indicators": "indicators",
+        "indicators against the reference": "indicators vs reference",
+    }
+
+    def models_of(document: dict) -> list[str]:
+        present = {row["model"] for row in document["metrics"]["rows"]}
+        return [m for m in short if m in present or m != "indicators against the reference"]
+
     header = ["split set"] + [
         f"{d['release'].removeprefix('benchmark-')} {d['version']} {short[m]}"
         for d in documents
-        for m in models
+        for m in models_of(d)
     ]
     split_sets = list(
         dict.fromkeys(
@@ -396,7 +404,7 @@ def readme_summary(root: str | os.PathLike) -> str:
                 for row in document["metrics"]["rows"]
                 if row["split_set"] == split_set
             }
-            cells += [value_cell(by_model.get(m)) for m in models]
+            cells += [value_cell(by_model.get(m)) for m in models_of(document)]
         rows.append(cells)
     return _table(header, rows)
 
