@@ -299,8 +299,9 @@ class SpectrogramSet:
 
     @property
     def splits(self) -> tuple[str, ...]:
-        """Names of the non-empty splits, sorted."""
-        return tuple(sorted(set(self.assignment.tolist()) - {""}))
+        """Names of the non-empty splits, sorted (the reference records' is none: they are
+        read beside their specimen's rows)."""
+        return tuple(sorted(set(self.assignment.tolist()) - {"", REFERENCE_SPLIT}))
 
     @property
     def class_names(self) -> list[str]:

@@ -127,6 +127,7 @@ def test_a_cnn_reads_the_record_stacked_on_its_change_and_scores_it_the_same_way
         reference=True,
     )
     assert run["reference"] is True and run["input_shape"][0] == 2 * bins
+    assert set(run["split_sizes"]) == {"train", "validation", "test"}
     scored = score_run(tmp_path / "run", dataset, split="validation", cache_dir=cache)
     history = json.loads((tmp_path / "run" / "history.json").read_text())
     best = history["epochs"][history["best_epoch"] - 1]
