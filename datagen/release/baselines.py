@@ -75,6 +75,8 @@ MODELS = (
 and the indicators reading each record against its reference, :mod:`ml.reference`) only on a
 dataset with reference records;
 ``ceiling`` and ``cnn_ceiling`` are :mod:`datagen.release.ceiling`."""
+REFERENCE_MODELS = ("cnn_ref", "indicators_ref")
+"""The models of :data:`MODELS` that only a dataset with reference records has."""
 METRICS = ("accuracy", "balanced_accuracy", "macro_f1", "healthy_auroc", "severity_spearman")
 """Test metrics in the results table (the last two ``None`` where undefined)."""
 FAULT_METRICS = (

@@ -14,7 +14,7 @@ from datagen.dataset.reader import open_dataset
 from datagen.dataset.splits import read_split_set
 from datagen.physics.bearing_defects import KINDS as BEARING_KINDS
 from datagen.physics.tooth_faults import FAULT_KINDS
-from datagen.release.baselines import FAULT_METRICS, MODELS
+from datagen.release.baselines import FAULT_METRICS, MODELS, REFERENCE_MODELS
 
 from .conftest import FAULTS, FAULTS_MINI, V1, V2
 
@@ -27,7 +27,7 @@ def test_every_run_scores_fault_types_and_severity_within_each_type(fault_releas
     results = _results(fault_released)
     assert results["metrics"] == list(FAULT_METRICS)
     runs = results["runs"]
-    assert {r["model"] for r in runs} == set(MODELS)
+    assert {r["model"] for r in runs} == set(MODELS) - set(REFERENCE_MODELS)
     for run in runs:
         # a right class is a right type, so the type is right at least as often
         assert run["accuracy"] <= run["fault_type_accuracy"] <= 1.0

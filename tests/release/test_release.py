@@ -18,7 +18,14 @@ from datagen.dataset.manifest import read_manifest
 from datagen.dataset.reader import open_dataset
 from datagen.dataset.shards import read_shard
 from datagen.dataset.splits import SPLIT_SETS, read_split_set, specimen_list_sha256
-from datagen.release.baselines import METRICS, MODELS, RESULTS_SCHEMA, SEEDS, SELECTION_WORDS
+from datagen.release.baselines import (
+    METRICS,
+    MODELS,
+    REFERENCE_MODELS,
+    RESULTS_SCHEMA,
+    SEEDS,
+    SELECTION_WORDS,
+)
 from datagen.release.pipeline import check_layout, is_release
 
 from .conftest import MINI, V1, V2
@@ -109,9 +116,10 @@ def test_results_json_has_every_run_and_a_summary_over_the_seeds(released):
     assert results["seeds"] == list(SEEDS) and results["metrics"] == list(METRICS)
     assert results["split_sets"] == list(SPLIT_SETS)
     runs = results["runs"]
-    assert len(runs) == len(SPLIT_SETS) * len(MODELS) * len(SEEDS)
+    models = [m for m in MODELS if m not in REFERENCE_MODELS]  # the mini has no references
+    assert len(runs) == len(SPLIT_SETS) * len(models) * len(SEEDS)
     assert {(r["split_set"], r["model"], r["seed"]) for r in runs} == {
-        (s, m, seed) for s in SPLIT_SETS for m in MODELS for seed in SEEDS
+        (s, m, seed) for s in SPLIT_SETS for m in models for seed in SEEDS
     }
     for run in runs:
         low = {"severity_spearman": -1.0}
