@@ -103,6 +103,7 @@ def run_baselines(
     features: pd.DataFrame | None = None,
     angle_source: str = "speed",
     reference_features: pd.DataFrame | None = None,
+    reference: bool = True,
 ) -> dict[str, dict[str, dict[str, object]]]:
     """Fit the baselines on ``train``; write and return their metrics per split.
 
@@ -131,6 +132,9 @@ def run_baselines(
     reference_features : DataFrame, optional
         :func:`ml.reference.reference_table` of this dataset, computed once and reused (only
         for a dataset with reference records).
+    reference : bool
+        Fit :data:`REFERENCE_BASELINE` where the dataset has reference records (False: the
+        single-record baselines only, as the noise-free ceiling needs).
 
     Returns
     -------
@@ -174,7 +178,7 @@ def run_baselines(
         features.to_numpy(), labels, train_rows, validation_rows, seed=seed
     )
     names, described = BASELINES, {}
-    if has_references(dataset.metadata):
+    if reference and has_references(dataset.metadata):
         if reference_features is None:
             reference_features = reference_table(
                 dataset, features, channel=channel, angle_source=angle_source

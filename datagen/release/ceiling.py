@@ -160,6 +160,7 @@ def _fit_one(folder: Path, split_set: str, seed: int, channel: str, features) ->
         overwrite=True,
         progress=False,
         features=features,
+        reference=False,  # the ceiling reads one record: its rows are the single-record models'
     )
     return entry_of(
         split_set, CEILING_MODEL, seed, results["indicators"]["test"], time.perf_counter() - start

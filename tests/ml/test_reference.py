@@ -95,6 +95,8 @@ def test_the_reference_baseline_runs_beside_the_others_and_never_on_references(d
     described = json.loads((tmp_path / "run" / "run.json").read_text())["baselines"]
     features = described[REFERENCE_BASELINE]["features"]
     assert "rms_vs_reference" in features and "change_kurtosis" in features
+    single = run_baselines(dataset, tmp_path / "single", progress=False, reference=False)
+    assert set(single) == {"majority", "indicators"}  # what the noise-free ceiling fits
 
 
 def test_a_cnn_reads_the_record_stacked_on_its_change_and_scores_it_the_same_way(dataset, tmp_path):
