@@ -145,6 +145,7 @@ def test_release_files_hold_whole_tables():
         ("benchmark-v1", "1.3.0"),
         ("benchmark-v1", "1.4.0"),
         ("benchmark-v2", "2.2.0"),
+        ("benchmark-v2", "2.3.0"),
         ("prognostics-v1", "1.1.0"),
     }
     for document in documents:
@@ -288,9 +289,10 @@ def test_add_release_writes_its_file_and_the_readme_shows_the_newest(checkout, t
     )
     assert (checkout / docs_pages.RELEASES_FOLDER / "benchmark-v1-9.0.0.json").is_file()
     readme = (checkout / docs_pages.README).read_text()
-    assert "1.0.0 indicators | v1 9.0.0 CNN ensemble | v1 9.0.0 indicators | v2 2.2.0" in readme
-    assert "| 0.280 ± 0.006 | 0.800 ± 0.010 | 0.650 ± 0.010 | 0.442 ± 0.013 |" in readme
-    assert "| 0.253 ± 0.000 | n/a | n/a | 0.346 ± 0.022 |" in readme  # a split set 9.0.0 lacks
+    assert "1.0.0 indicators | v1 9.0.0 CNN ensemble | v1 9.0.0 indicators | v2 2.3.0" in readme
+    assert "| 0.280 ± 0.006 | 0.800 ± 0.010 | 0.650 ± 0.010 | 0.438 ± 0.003 |" in readme
+    assert "| 0.253 ± 0.000 | n/a | n/a | 0.402 ± 0.010 |" in readme  # a split set 9.0.0 lacks
+    assert "v2 2.3.0 indicators vs reference |" in readme  # only a release that scores it
     assert "v1 1.3.0" not in readme
     assert "## benchmark-v1 9.0.0" in (checkout / docs_pages.RESULTS_PAGE).read_text()
     assert docs_pages.stale_pages(checkout, build_parser()) == []
