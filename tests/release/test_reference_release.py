@@ -60,6 +60,6 @@ def test_the_card_says_what_the_reference_buys_on_every_split_set(reference_rele
         line for line in section.splitlines() if line.startswith("| ") and "split set" not in line
     ]
     results = json.loads((reference_release / "results.json").read_text(encoding="utf-8"))
-    assert [row.split(" | ")[0].lstrip("| ") for row in rows] == list(results["summary"])
+    assert [row.split(" | ")[0].lstrip("| ") for row in rows] == results["split_sets"]
     assert "CNN against the reference" in section and "noise-free ceiling" in section
     assert "The `reference` split holds 3 reference records of every specimen" in card
