@@ -299,9 +299,8 @@ class SpectrogramSet:
 
     @property
     def splits(self) -> tuple[str, ...]:
-        """Names of the non-empty splits, sorted (the reference records' is none: they are
-        read beside their specimen's rows)."""
-        return tuple(sorted(set(self.assignment.tolist()) - {"", REFERENCE_SPLIT}))
+        """Names of the non-empty splits, sorted."""
+        return tuple(sorted(set(self.assignment.tolist()) - {""}))
 
     @property
     def class_names(self) -> list[str]:
@@ -405,10 +404,11 @@ def split_assignment(dataset: Dataset, split_set: str | None = None) -> np.ndarr
 
     Without ``split_set`` the ``split`` column decides; with one, the row's ``specimen_id``
     and the lists of :func:`load_split_set`. Reference records (``split`` ``reference``) are in
-    no split of a split set: they are read beside their specimen's records, never as rows.
+    no split (``""``) either way: they are read beside their specimen's records, never as rows.
     """
+    is_reference = dataset.metadata["split"].to_numpy() == REFERENCE_SPLIT
     if split_set is None:
-        return dataset.metadata["split"].to_numpy(dtype=str)
+        return np.where(is_reference, "", dataset.metadata["split"].to_numpy(dtype=str))
     specimens = load_split_set(dataset.root, split_set)
     present = set(dataset.metadata["specimen_id"].tolist())
     unknown = sorted({i for ids in specimens.values() for i in ids} - present)
@@ -420,7 +420,7 @@ def split_assignment(dataset: Dataset, split_set: str | None = None) -> np.ndarr
     assignment = np.array(
         [split_of.get(i, "") for i in dataset.metadata["specimen_id"]], dtype=object
     )
-    assignment[dataset.metadata["split"].to_numpy() == REFERENCE_SPLIT] = ""
+    assignment[is_reference] = ""
     return assignment.astype(str)
 
 
@@ -430,13 +430,12 @@ def split_rows(metadata: pd.DataFrame, assignment: np.ndarray, split: str) -> np
     Raises
     ------
     ParameterError
-        If no row is assigned to ``split``, or it is the reference records' (which have no
-        class); the message lists the splits there are.
+        If no row is assigned to ``split`` (the reference records are in none); the message
+        lists the splits there are.
     """
     rows = np.flatnonzero(assignment == split)
-    splits = sorted(set(assignment.tolist()) - {"", REFERENCE_SPLIT})
-    if len(rows) == 0 or split == REFERENCE_SPLIT:
-        raise ParameterError("split", split, f"one of {splits}")
+    if len(rows) == 0:
+        raise ParameterError("split", split, f"one of {sorted(set(assignment.tolist()) - {''})}")
     return rows[np.argsort(metadata["sample_id"].to_numpy()[rows], kind="stable")]
 
 
