@@ -117,6 +117,7 @@ def test_the_release_config_holds_every_fault_at_two_severities_on_v1_regimes_an
     assert differing_keys(v2, faults) == [
         "classes",
         "dataset.name",
+        "dataset.reference_records",  # v2 2.3.0 added them; the faults release has none
         "dataset.samples_per_specimen",
         "dataset.seed",
         "dataset.specimens_per_class",
