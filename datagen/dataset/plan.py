@@ -26,6 +26,7 @@ from datagen.dataset.scenario import (
     REFERENCE_SPLIT,
     SPLIT_STREAM,
     draw_specimen,
+    first_reference_id,
     locate_sample,
     seed_sequence,
     specimen_id,
@@ -64,8 +65,7 @@ class Plan:
     def sample_ids(self, task: ShardTask) -> np.ndarray:
         """The ``sample_id`` values of ``task``'s rows, increasing."""
         if task.split == REFERENCE_SPLIT:
-            d = self.config.dataset
-            first = self.n_specimens * d.samples_per_specimen
+            first = first_reference_id(self.config)
             return first + np.arange(task.start, task.stop, dtype=np.int64)
         per = self.config.dataset.samples_per_specimen
         ends = np.cumsum(self.records[task.split])

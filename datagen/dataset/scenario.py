@@ -404,13 +404,18 @@ def fault_free(specimen: Specimen) -> Specimen:
     return replace(specimen, crack=None, fault=None, bearing=None, life=None, severity=0.0)
 
 
+def first_reference_id(config: Config) -> int:
+    """``sample_id`` of the first reference record: one past every specimen's records."""
+    d = config.dataset
+    return config.specimen_groups * d.specimens_per_class * d.samples_per_specimen
+
+
 def reference_sample_id(config: Config, specimen_id: int, index: int) -> int:
     """``sample_id`` of reference record ``index`` of specimen ``specimen_id``."""
     d = config.dataset
     if not 0 <= index < d.reference_records:
         raise ParameterError("index", index, f"0 to {d.reference_records - 1} (reference_records)")
-    first = config.specimen_groups * d.specimens_per_class * d.samples_per_specimen
-    return first + specimen_id * d.reference_records + index
+    return first_reference_id(config) + specimen_id * d.reference_records + index
 
 
 def locate_sample(config: Config, sample_id: int) -> tuple[int, int, bool]:
@@ -424,9 +429,8 @@ def locate_sample(config: Config, sample_id: int) -> tuple[int, int, bool]:
     (4, 2, False)
     """
     d = config.dataset
-    specimens = config.specimen_groups * d.specimens_per_class
-    first = specimens * d.samples_per_specimen
-    end = first + specimens * d.reference_records
+    first = first_reference_id(config)
+    end = first + config.specimen_groups * d.specimens_per_class * d.reference_records
     if not 0 <= sample_id < end:
         raise ParameterError("sample_id", sample_id, f"an id of this config, 0 to {end - 1}")
     if sample_id < first:
