@@ -36,13 +36,12 @@ from tqdm import tqdm
 import datagen
 from datagen.analysis.envelope import bearing_indicators
 from datagen.analysis.indicators import condition_indicators
-from datagen.analysis.tacho_tracking import ANGLE_CHANNELS, record_angle, record_speed
 from datagen.dataset.reader import Dataset, open_dataset
-from datagen.dataset.shards import read_shard
 from datagen.errors import ParameterError, require_int
 from ml.data import dataset_hash, split_assignment, split_rows
 from ml.fault_scores import fault_classes
 from ml.metrics import compute_metrics, write_metrics
+from ml.records import angle_records, check_channels
 from ml.reference import has_references, reference_table
 from ml.train import check_run_folder, clear_run_folder, write_json
 
@@ -276,36 +275,22 @@ def indicator_table(
     """
     fs_hz = float(dataset.file_metadata["fs_hz"])
     mesh_order = int(dataset.file_metadata["mesh_order"])
-    source = check_channels(dataset, channel, angle_source)
-    pulses = int(dataset.file_metadata.get("tacho_pulses_per_rev", 1))
     bearings = dataset.file_metadata.get("bearings")
     rows = []
     bar = tqdm(total=len(dataset.metadata), desc="indicators", unit="record", disable=not progress)
-    for entry in dataset.manifest.shards:
-        signals = read_shard(dataset.root / entry.path, channels=(channel, source)).signals
-        for x, trace in zip(signals[channel], signals[source]):
-            angle = record_angle(trace, fs_hz, source=angle_source, pulses_per_rev=pulses)
-            speed = record_speed(trace, fs_hz, source=angle_source, pulses_per_rev=pulses)
-            row = condition_indicators(x, fs_hz, angle, mesh_order=mesh_order)
-            if bearings:
-                row.update(bearing_indicators(x, fs_hz, angle, bearings))
-            mean_speed = float(speed.mean())
-            row.update(speed_mean_hz=mean_speed, speed_fluctuation=float(speed.std()) / mean_speed)
-            rows.append(row)
-            bar.update()
+    for record in angle_records(dataset, channel=channel, angle_source=angle_source):
+        x, angle = record.signal, record.angle
+        row = condition_indicators(x, fs_hz, angle, mesh_order=mesh_order)
+        if bearings:
+            row.update(bearing_indicators(x, fs_hz, angle, bearings))
+        mean_speed = float(record.speed.mean())
+        row.update(
+            speed_mean_hz=mean_speed, speed_fluctuation=float(record.speed.std()) / mean_speed
+        )
+        rows.append(row)
+        bar.update()
     bar.close()
     return pd.DataFrame(rows)
-
-
-def check_channels(dataset: Dataset, channel: str, angle_source: str) -> str:
-    """The channel of ``angle_source``, after checking that it and ``channel`` are stored."""
-    if angle_source not in ANGLE_CHANNELS:
-        raise ParameterError("angle_source", angle_source, f"one of {sorted(ANGLE_CHANNELS)}")
-    source = ANGLE_CHANNELS[angle_source]
-    for name in (channel, source):
-        if name not in dataset.channels:
-            raise ParameterError("channel", name, f"one of {list(dataset.channels)}")
-    return source
 
 
 def _select_classifier(

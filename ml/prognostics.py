@@ -28,9 +28,10 @@ import pandas as pd
 from datagen.dataset.files import atomic_write_text
 from datagen.dataset.reader import open_dataset
 from datagen.errors import ParameterError, require_int
-from ml.baselines import _versions, check_channels, indicator_table
+from ml.baselines import _versions, indicator_table
 from ml.data import dataset_hash
 from ml.metrics import pyplot, save_png
+from ml.records import check_channels
 from ml.rul_metrics import ALPHA, rul_metrics
 from ml.rul_predictors import LIFE, PREDICTORS, fit_predictors, life_rows
 from ml.train import write_json

@@ -31,11 +31,10 @@ import pandas as pd
 
 from datagen.analysis.gear_statistics import kurtosis, rms, tooth_energy_peak
 from datagen.analysis.order_tracking import angular_resample, synchronous_average
-from datagen.analysis.tacho_tracking import ANGLE_CHANNELS, record_angle, record_speed
 from datagen.dataset.reader import Dataset
 from datagen.dataset.scenario import REFERENCE_SPLIT
-from datagen.dataset.shards import read_shard
 from datagen.errors import ParameterError
+from ml.records import angle_records
 
 SPEED_FEATURE = "speed_mean_hz"
 """The feature that pairs a record with its reference: the mean of the measured speed."""
@@ -103,15 +102,8 @@ def relative_features(metadata: pd.DataFrame, features: pd.DataFrame) -> pd.Data
 def measured_speeds(dataset: Dataset, *, angle_source: str = "speed") -> np.ndarray:
     """Mean shaft speed in Hz of every metadata row, read off its ``angle_source`` channel
     (as :func:`ml.baselines.indicator_table`'s ``speed_mean_hz``)."""
-    fs_hz = float(dataset.file_metadata["fs_hz"])
-    pulses = int(dataset.file_metadata.get("tacho_pulses_per_rev", 1))
-    source = ANGLE_CHANNELS[angle_source]
-    speeds = []
-    for entry in dataset.manifest.shards:
-        for trace in read_shard(dataset.root / entry.path, channels=(source,)).signals[source]:
-            speed = record_speed(trace, fs_hz, source=angle_source, pulses_per_rev=pulses)
-            speeds.append(float(speed.mean()))
-    return np.array(speeds)
+    records = angle_records(dataset, channel=None, angle_source=angle_source)
+    return np.array([float(record.speed.mean()) for record in records])
 
 
 def reference_table(
@@ -138,18 +130,13 @@ def synchronous_averages(
     """The TSA of ``channel`` of every metadata row, shape ``(rows, samples_per_rev)``, its
     mean removed, on the shaft angle of ``angle_source`` (as :func:`ml.baselines.indicator_table`)."""
     fs_hz = float(dataset.file_metadata["fs_hz"])
-    pulses = int(dataset.file_metadata.get("tacho_pulses_per_rev", 1))
-    source = ANGLE_CHANNELS[angle_source]
     averages = []
-    for entry in dataset.manifest.shards:
-        signals = read_shard(dataset.root / entry.path, channels=(channel, source)).signals
-        for x, trace in zip(signals[channel], signals[source]):
-            angle = record_angle(trace, fs_hz, source=angle_source, pulses_per_rev=pulses)
-            _, revolutions = angular_resample(
-                x.astype(float), fs_hz, angle, samples_per_rev=samples_per_rev
-            )
-            average = synchronous_average(revolutions)
-            averages.append(average - average.mean())
+    for record in angle_records(dataset, channel=channel, angle_source=angle_source):
+        _, revolutions = angular_resample(
+            record.signal.astype(float), fs_hz, record.angle, samples_per_rev=samples_per_rev
+        )
+        average = synchronous_average(revolutions)
+        averages.append(average - average.mean())
     return np.array(averages)
 
 
