@@ -317,12 +317,13 @@ class SpectrogramSet:
         With ``references``, each stacked on its change against its reference's (from the
         same ``values``)."""
         ids = self.dataset.metadata["sample_id"].to_numpy()
+        sorted_ids = np.sort(ids)
         source = self.values if values is None else values
         rows = self._rows(split)
-        own = source[np.searchsorted(np.sort(ids), ids[rows])]
+        own = source[np.searchsorted(sorted_ids, ids[rows])]
         if self.references is None:
             return own
-        reference = source[np.searchsorted(np.sort(ids), ids[self.references[rows]])]
+        reference = source[np.searchsorted(sorted_ids, ids[self.references[rows]])]
         return np.concatenate([own, own - reference], axis=1)
 
     def fit_normalization(self) -> Normalization:
@@ -409,6 +410,11 @@ def split_assignment(dataset: Dataset, split_set: str | None = None) -> np.ndarr
     is_reference = dataset.metadata["split"].to_numpy() == REFERENCE_SPLIT
     if split_set is None:
         return np.where(is_reference, "", dataset.metadata["split"].to_numpy(dtype=str))
+    return np.where(is_reference, "", _split_set_assignment(dataset, split_set))
+
+
+def _split_set_assignment(dataset: Dataset, split_set: str) -> np.ndarray:
+    """Split name of every row by its ``specimen_id`` in split set ``split_set``."""
     specimens = load_split_set(dataset.root, split_set)
     present = set(dataset.metadata["specimen_id"].tolist())
     unknown = sorted({i for ids in specimens.values() for i in ids} - present)
@@ -417,11 +423,7 @@ def split_assignment(dataset: Dataset, split_set: str | None = None) -> np.ndarr
             f"split set {split_set!r}", f"specimens {unknown[:10]}", "specimen ids of this dataset"
         )
     split_of = {i: split for split, ids in specimens.items() for i in ids}
-    assignment = np.array(
-        [split_of.get(i, "") for i in dataset.metadata["specimen_id"]], dtype=object
-    )
-    assignment[is_reference] = ""
-    return assignment.astype(str)
+    return np.array([split_of.get(i, "") for i in dataset.metadata["specimen_id"]], dtype=str)
 
 
 def split_rows(metadata: pd.DataFrame, assignment: np.ndarray, split: str) -> np.ndarray:

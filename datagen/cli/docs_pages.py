@@ -375,15 +375,17 @@ def results_page(root: str | os.PathLike) -> str:
 def readme_summary(root: str | os.PathLike) -> str:
     """The README's results table: test accuracy of the current classification releases."""
     documents = [d for d in current_releases(root) if d["kind"] == "classification"]
+    reference = "indicators against the reference"
     short = {
         "CNN ensemble (orders + frequency)": "CNN ensemble",
         "indicators": "indicators",
-        "indicators against the reference": "indicators vs reference",
+        reference: "indicators vs reference",
     }
 
     def models_of(document: dict) -> list[str]:
+        """The columns of ``document``: the reference model only where it was scored."""
         present = {row["model"] for row in document["metrics"]["rows"]}
-        return [m for m in short if m in present or m != "indicators against the reference"]
+        return [m for m in short if m != reference or m in present]
 
     header = ["split set"] + [
         f"{d['release'].removeprefix('benchmark-')} {d['version']} {short[m]}"

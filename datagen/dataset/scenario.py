@@ -365,8 +365,7 @@ def draw_sample(config: Config, specimen: Specimen, *, index: int) -> Sample:
     record's point (:func:`datagen.dataset.life.life_point`); they are drawn all the same, so
     every other draw stays where it was.
     """
-    k = specimen.specimen_id - specimen.label * config.dataset.specimens_per_class
-    sequence = seed_sequence(config, SAMPLE_STREAM, specimen.label, k, index)
+    sequence = seed_sequence(config, SAMPLE_STREAM, *_class_key(config, specimen), index)
     sample_id = specimen.specimen_id * config.dataset.samples_per_specimen + index
     return _draw_sample(config, specimen, sequence, sample_id=sample_id, index=index)
 
@@ -380,8 +379,7 @@ def draw_reference(config: Config, specimen: Specimen, *, index: int) -> Sample:
     generator. Simulate it on :func:`fault_free` of the specimen.
     """
     condition = draw_sample(config, specimen, index=index)
-    k = specimen.specimen_id - specimen.label * config.dataset.specimens_per_class
-    sequence = seed_sequence(config, REFERENCE_STREAM, specimen.label, k, index)
+    sequence = seed_sequence(config, REFERENCE_STREAM, *_class_key(config, specimen), index)
     level_seed, noise_seed, tacho_seed = sequence.spawn(3)
     rng = np.random.default_rng(level_seed)
     noise = config.conditions(specimen.regime)[1]
@@ -391,6 +389,14 @@ def draw_reference(config: Config, specimen: Specimen, *, index: int) -> Sample:
     seeds = {"noise_seed": noise_seed, "tacho_seed": tacho_seed, "bearing_seed": None}
     sample_id = reference_sample_id(config, specimen.specimen_id, index)
     return replace(condition, sample_id=sample_id, seed=_row_seed(sequence), **levels, **seeds)
+
+
+def _class_key(config: Config, specimen: Specimen) -> tuple[int, int]:
+    """``(label, k)`` of ``specimen``: its class and its index within the class."""
+    return (
+        specimen.label,
+        specimen.specimen_id - specimen.label * config.dataset.specimens_per_class,
+    )
 
 
 def _row_seed(sequence: np.random.SeedSequence) -> int:

@@ -75,8 +75,8 @@ MODELS = (
 and the indicators reading each record against its reference, :mod:`ml.reference`) only on a
 dataset with reference records;
 ``ceiling`` and ``cnn_ceiling`` are :mod:`datagen.release.ceiling`."""
-REFERENCE_MODELS = ("cnn_ref", "indicators_ref")
-"""The models of :data:`MODELS` that only a dataset with reference records has."""
+REFERENCE_MODELS = ("indicators_ref", "cnn_ref")
+"""The models of :data:`MODELS` that only a dataset with reference records has (card order)."""
 METRICS = ("accuracy", "balanced_accuracy", "macro_f1", "healthy_auroc", "severity_spearman")
 """Test metrics in the results table (the last two ``None`` where undefined)."""
 FAULT_METRICS = (
@@ -187,7 +187,8 @@ def run_baselines(
             seed,
             budget,
             str(cache_dir),
-            (features, references) if kind == "forest" else references is not None,
+            (features, references) if kind == "forest" else None,
+            reference=references is not None,
         )
         for name, kind, seed in tasks
     )
@@ -243,13 +244,15 @@ def _run_one(
     seed: int,
     budget: BaselineBudget,
     cache_dir: str,
-    features,
+    tables: tuple | None,
+    *,
+    reference: bool,
 ) -> tuple[list[dict], dict, float]:
-    """The CNN runs (both members and their ensemble, and ``cnn_ref`` where ``features`` is
-    True), or one forest-and-majority run on ``features`` (the indicator and reference tables),
-    in a worker; their test scores."""
+    """The CNN runs (both members and their ensemble, and ``cnn_ref`` with ``reference``), or
+    one forest-and-majority run on ``tables`` (the indicator table and the reference table or
+    None), in a worker; their test scores."""
     if kind == "cnn":
-        return _cnn_runs(Path(root), split_set, seed, budget, cache_dir, reference=features)
+        return _cnn_runs(Path(root), split_set, seed, budget, cache_dir, reference=reference)
     start = time.perf_counter()
     folder = Path(root) / BASELINE_DIR / split_set / f"{kind}-seed{seed}"
     from ml.baselines import run_baselines as fit_baselines
@@ -262,14 +265,15 @@ def _run_one(
         seed=seed,
         overwrite=True,
         progress=False,
-        features=features[0],
-        reference_features=features[1],
+        features=tables[0],
+        reference_features=tables[1],
     )
     seconds = time.perf_counter() - start
     names = [name for name in ("indicators", "indicators_ref", "majority") if name in results]
     entries = [entry_of(split_set, name, seed, results[name]["test"], seconds) for name in names]
-    for entry in entries[:-1]:
-        entry.update(chosen_classifier(folder, entry["model"]))
+    for entry in entries:
+        if entry["model"] != "majority":
+            entry.update(chosen_classifier(folder, entry["model"]))
     described = describe_indicators()
     if "indicators_ref" in results:
         described["indicators_ref"] = dict(described["indicators"])

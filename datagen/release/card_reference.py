@@ -8,12 +8,16 @@ ceilings.
 
 from __future__ import annotations
 
-__all__ = ["REFERENCE_MODELS", "SINGLE_RECORD_MODELS", "reference_section"]
+from datagen.release.baselines import MODELS, REFERENCE_MODELS
 
-REFERENCE_MODELS = ("indicators_ref", "cnn_ref")
-SINGLE_RECORD_MODELS = ("cnn", "cnn_order", "cnn_ensemble", "indicators")
-"""The models that read one record alone (the ceilings are listed apart)."""
+__all__ = ["SINGLE_RECORD_MODELS", "reference_section"]
+
 CEILINGS = ("ceiling", "cnn_ceiling")
+"""The noise-free ceilings (:mod:`datagen.release.ceiling`), listed apart."""
+SINGLE_RECORD_MODELS = tuple(
+    m for m in MODELS if m not in (*REFERENCE_MODELS, *CEILINGS, "majority")
+)
+"""The models that read one record alone, of which the card names the best."""
 
 
 def reference_section(results: dict, model_names: dict[str, str]) -> str:
