@@ -71,7 +71,9 @@ def _reference_line(meta: pd.DataFrame) -> list[str]:
 
 
 def _table(meta: pd.DataFrame, classes: list[str]) -> str:
-    """Samples per split and class, with totals and specimen counts."""
+    """Samples per split and class, with totals and specimen counts (the reference records,
+    which have no class, are :func:`_reference_line`'s)."""
+    meta = meta[meta["split"] != REFERENCE_SPLIT]
     counts = pd.crosstab(
         meta["split"], pd.Categorical(meta["label_name"], categories=classes), dropna=False
     )
