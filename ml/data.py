@@ -470,7 +470,8 @@ def open_data(
         Worker processes that compute a missing cache entry (:func:`write_cache`).
     reference : bool
         Read every row against its specimen's reference record (a dataset built with
-        ``dataset.reference_records``; :attr:`SpectrogramSet.references`).
+        ``dataset.reference_records``; :attr:`SpectrogramSet.references`), the one nearest in
+        mean speed read off the transform's angle source (``speed`` for a time input).
     """
     root = Path(root)
     if not (root / "manifest.json").is_file():
@@ -487,8 +488,13 @@ def open_data(
             f"{root} (dataset hash {data_hash[:16]}...)",
             f"the dataset the run was trained on (dataset hash {expected_hash[:16]}...)",
         )
+    # paired by the speed read off the input's own angle source: a tacho-only dataset has no
+    # speed channel
+    angle_source = getattr(transform, "angle_source", "speed")
     references = (
-        matched_references(dataset.metadata, measured_speeds(dataset)) if reference else None
+        matched_references(dataset.metadata, measured_speeds(dataset, angle_source=angle_source))
+        if reference
+        else None
     )
     folder = Path(cache_dir) / transform.cache_key(data_hash)
     cache_hit = (folder / "info.json").is_file()

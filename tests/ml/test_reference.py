@@ -14,6 +14,7 @@ from ml.data import open_data
 from ml.evaluate import score_run
 from ml.inputs import default_transform
 from ml.reference import change_features, matched_references, relative_features
+from ml.sync_input import SynchronousSpectrogramTransform
 from ml.train import Hyperparameters, train
 
 CONFIG = {
@@ -143,3 +144,24 @@ def test_the_reference_split_is_no_split_to_score(dataset, tmp_path):
         ParameterError, match=r"split: must be one of \['test', 'train', 'validation'\]"
     ):
         spectrograms.metadata("reference")
+
+
+def test_a_tacho_only_dataset_pairs_its_records_by_the_speed_its_pulses_give(tmp_path):
+    config = {**CONFIG, "signal": {**CONFIG["signal"], "channels": ["accel_pinion_y", "tacho"]}}
+    config["tacho"] = {"pulses_per_rev": 60}
+    build(parse_config(config), out=tmp_path / "data", jobs=2)
+    transform = SynchronousSpectrogramTransform(angle_source="tacho", pulses_per_rev=60)
+    paired = open_data(
+        tmp_path / "data", transform=transform, cache_dir=tmp_path / "cache", reference=True
+    )
+    metadata = paired.dataset.metadata
+    records = np.flatnonzero(metadata["split"].to_numpy() != "reference")
+    matched = metadata.iloc[paired.references[records]]
+    assert set(matched["split"]) == {"reference"}
+    assert np.array_equal(
+        matched["specimen_id"].to_numpy(), metadata["specimen_id"].to_numpy()[records]
+    )
+    # reference r is recorded at record r's condition, so it is the one found
+    assert np.array_equal(
+        matched["mean_speed_hz"].to_numpy(), metadata["mean_speed_hz"].to_numpy()[records]
+    )
